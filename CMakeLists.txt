@@ -1,0 +1,34 @@
+cmake_minimum_required(VERSION 3.25)
+project(trayseg VERSION 0.1.0 LANGUAGES CXX)
+
+# Release with optimisation unless asked otherwise.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Same bits on every x86-64 machine: no fused multiply-add contraction,
+# no -ffast-math, no -march=native.
+add_compile_options(-Wall -Wextra -ffp-contract=off)
+
+# Every dependency comes from Debian (see .ci/setup).
+find_package(OpenMP REQUIRED)
+find_package(box2d REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(CLI11 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+
+add_subdirectory(physics)
+add_subdirectory(app)
+
+include(CTest)
+if(BUILD_TESTING)
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,23 @@
+# Scenario files, initial states, outputs and the command line.
+add_library(trayseg_app STATIC
+  bench.cpp
+  dump.cpp
+  initial_state.cpp
+  run.cpp
+  scenario.cpp
+)
+target_include_directories(trayseg_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(trayseg_app PUBLIC
+  trayseg_physics
+  box2d::box2d
+  Eigen3::Eigen
+  opencv_core
+  tomlplusplus::tomlplusplus
+  nlohmann_json::nlohmann_json
+  CLI11::CLI11
+)
+
+add_executable(trayseg main.cpp)
+target_link_libraries(trayseg PRIVATE trayseg_app)
+# The binary at the top of the build folder: build/trayseg.
+set_target_properties(trayseg PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,20 @@
+// `trayseg bench`: particle-steps per second of a backend on a scenario, on
+// 1 and 2 threads, with a hash that shows every thread count computed the same bits.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace trayseg {
+
+struct BenchOptions {
+  std::string scenario = "scenarios/stripes.toml";
+  std::vector<std::string> overrides;
+  std::vector<int> threads = {1, 2};
+  double seconds = 3;   // wall time per measurement (s)
+  int rounds = 3;       // alternating rounds; the best of each thread count is kept
+};
+
+int bench_command(const BenchOptions& o);
+
+}  // namespace trayseg

@@ -1,0 +1,20 @@
+// The initial discs of a scenario: "mixed", "layers" or "file".
+#pragma once
+
+#include "backend.hpp"
+#include "scenario.hpp"
+
+namespace trayseg {
+
+// Discs per species from area fraction (eq. 6) or count:
+// N = round(Phi 4 Lx Ly / (pi <D^2>)), <D^2> = D^2 + sd^2.
+std::int64_t species_count(const SpeciesSpec& sp, double Lx, double Ly);
+
+// Throws ScenarioError when the state cannot be built (for example, the
+// packing jams before the requested area fraction). Discs start at rest.
+DiscState build_initial_state(const Scenario& s);
+
+// Area fraction actually covered by species sp (0 big, 1 small) of a state.
+double area_fraction(const DiscState& d, int sp, double Lx, double Ly);
+
+}  // namespace trayseg

@@ -1,0 +1,37 @@
+// `trayseg run`: a scenario to a folder of outputs.
+#pragma once
+
+#include "backend.hpp"
+#include "scenario.hpp"
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace trayseg {
+
+// Exit codes of the command line.
+constexpr int kExitOk = 0;
+constexpr int kExitFailure = 1;   // the run itself failed (NaN, I/O error)
+constexpr int kExitBadInput = 2;  // the input was refused before any work started
+
+struct RunOptions {
+  std::string scenario;               // scenario file
+  std::string out;                    // output folder ("" = runs/<scenario name>)
+  std::vector<std::string> overrides; // key=value
+  int threads = 0;                    // 0 = all cores
+  bool force = false;                 // allow writing into a non-empty folder
+  bool progress = true;               // progress line on stderr
+};
+
+// Physics backend selected by the scenario; throws ScenarioError if it is unknown.
+std::unique_ptr<Backend> make_backend(const Scenario& s, const DiscState& init, int threads);
+
+int resolve_threads(int requested);
+
+// Library versions as "name": "version" pairs, for summary.json.
+std::vector<std::pair<std::string, std::string>> library_versions();
+
+int run_command(const RunOptions& options);
+
+}  // namespace trayseg

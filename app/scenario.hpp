@@ -1,0 +1,79 @@
+// Scenario files: TOML, cgs units. Every key, its type, default, bounds and
+// unit is listed once, in the schema of scenario.cpp; parsing, validation,
+// --set overrides and the resolved scenario.toml all come from that list.
+#pragma once
+
+#include "backend.hpp"
+
+#include <cstdint>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace trayseg {
+
+// Bad input: the message names the file, the key, the value and what is allowed.
+struct ScenarioError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct SpeciesSpec {
+  double mass = 1;         // M (g)
+  double drag = 0.28;      // mu (g/s)
+  double diameter = 1;     // mean D (cm)
+  double diameter_sd = 0;  // standard deviation of D (cm); Gaussian cut at +-3 sd
+  std::optional<double> area_fraction;  // Phi of eq. (6) (1)
+  std::optional<std::int64_t> count;    // number of discs
+};
+
+struct Scenario {
+  std::string source;  // the file it was read from
+
+  // [run]
+  double duration = 10;          // simulated time (s)
+  double dt = 6e-6;              // time step (s)
+  std::uint64_t seed = 1;        // keys every random number
+  std::string backend = "reference";
+  double dump_interval = 1;      // time between dump frames (s)
+  double series_interval = 0.1;  // time between rows of series.csv (s)
+
+  // [tray]
+  double Lx = 40, Ly = 20;       // length (periodic) and width (walls) (cm)
+  double amplitude = 1.2;        // A (cm)
+  double frequency = 12;         // nu (Hz)
+
+  // [contact]
+  double kn = 2e5;               // spring constant (g/s^2)
+  double restitution = 0.8;      // e (1)
+
+  // [noise]
+  double Gamma = 0.2;            // g^2 cm^2 s^-3
+  std::string noise_distribution = "gaussian";
+
+  SpeciesSpec big, small;
+
+  // [init]
+  std::string init_kind = "mixed";  // "mixed" | "layers" | "file"
+  std::string init_file;            // dump file or run folder, for "file"
+  std::int64_t init_frame = -1;     // frame of that dump (0-based; -1 = last)
+
+  // [reference]
+  double skin = 0.15;            // neighbour-list skin (cm)
+
+  Model model() const;
+  // The resolved scenario as TOML, every key present, with units as comments.
+  std::string to_toml() const;
+};
+
+// Parse FILE, apply "key=value" overrides, check every key and value.
+// Throws ScenarioError. Warnings (valid but questionable values) go to *warnings.
+Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides,
+                       std::vector<std::string>* warnings = nullptr);
+
+// Same from TOML text (for tests); `name` stands for the file in messages.
+Scenario parse_scenario(const std::string& text, const std::string& name,
+                        const std::vector<std::string>& overrides,
+                        std::vector<std::string>* warnings = nullptr);
+
+}  // namespace trayseg

@@ -1,0 +1,91 @@
+// One interface for every physics backend: create from a Model and an
+// initial state, advance, read the state, hold discs fixed.
+#pragma once
+
+#include "contact_law.hpp"
+#include "tray_bath.hpp"
+
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace trayseg {
+
+// Discs as structure of arrays. Species 0 = big, 1 = small.
+struct DiscState {
+  std::vector<double> x, y;      // position (cm); x in [0, Lx), y in [0, Ly]
+  std::vector<double> vx, vy;    // velocity (cm/s), lab frame
+  std::vector<double> diameter;  // D (cm)
+  std::vector<std::uint8_t> species;
+  std::vector<std::uint8_t> fixed;  // 1: held in place, not integrated
+
+  std::size_t size() const { return x.size(); }
+  void resize(std::size_t n) {
+    x.resize(n); y.resize(n); vx.resize(n); vy.resize(n);
+    diameter.resize(n); species.resize(n); fixed.resize(n);
+  }
+};
+
+// Resolved physical parameters, shared by all backends. cgs units.
+struct Model {
+  double Lx = 40;           // periodic tray length (cm)
+  double Ly = 20;           // distance between the walls (cm)
+  TrayDrive drive;          // amplitude (cm), frequency (Hz)
+  double kn = 2e5;          // contact spring constant (g/s^2)
+  double restitution = 0.8; // normal restitution e, all pairs and walls (1)
+  double Gamma = 0.2;       // noise strength (g^2 cm^2 s^-3)
+  NoiseDistribution noise_distribution = NoiseDistribution::Gaussian;
+  double dt = 6e-6;         // time step (s)
+  std::uint64_t seed = 1;   // keys every random number
+  std::array<TrayBath::SpeciesParams, kSpeciesCount> species{{{1.0, 0.28}, {0.03, 0.34}}};
+
+  PairCoefficients pair(int a, int b) const {
+    return pair_coefficients(kn, restitution, effective_mass(species[a].mass, species[b].mass));
+  }
+  // A wall, or a disc held fixed, is an infinite mass.
+  PairCoefficients wall(int a) const {
+    return pair_coefficients(kn, restitution, species[a].mass);
+  }
+  TrayBath bath() const {
+    return TrayBath(drive, species, Gamma, dt, seed, noise_distribution);
+  }
+};
+
+// Quantities a backend accumulates between two calls of take_diagnostics().
+struct Diagnostics {
+  double elapsed = 0;        // simulated time covered (s)
+  double wall_force_bottom = 0;  // time-averaged normal force on the wall y = 0 (dyn)
+  double wall_force_top = 0;     // same on y = Ly (dyn)
+  double max_overlap = 0;    // largest overlap / min(D_i, D_j) now (1); walls count with D_i
+  std::vector<double> fixed_force_x, fixed_force_y;  // time-averaged force on each fixed disc (dyn), in disc order of fixed_index
+  std::vector<std::uint32_t> fixed_index;
+};
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  virtual std::string name() const = 0;
+  // Advance by n time steps of Model::dt.
+  virtual void advance(std::uint64_t n) = 0;
+  virtual std::uint64_t step_count() const = 0;
+  // Positions (x wrapped into [0, Lx)) and velocities at the current step.
+  virtual void read_state(DiscState& out) const = 0;
+  // Hold disc i in place (velocity zero) or release it.
+  virtual void set_fixed(std::size_t i, bool fixed) = 0;
+  virtual Diagnostics take_diagnostics() = 0;
+  virtual const Model& model() const = 0;
+
+  double time() const { return double(step_count()) * model().dt; }
+};
+
+struct BackendOptions {
+  int threads = 1;        // worker threads (results do not depend on it)
+  double skin = 0.15;     // neighbour-list skin (cm), reference backend
+};
+
+std::unique_ptr<Backend> make_reference_backend(const Model& model, const DiscState& init,
+                                                const BackendOptions& options);
+
+}  // namespace trayseg

@@ -1,0 +1,71 @@
+#include "neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace trayseg {
+
+void NeighborList::build(const double* x, const double* y, const double* radius, std::size_t n,
+                         double Lx, double Ly, double skin) {
+  ++builds_;
+  double rmax = 0;
+  for (std::size_t i = 0; i < n; ++i) rmax = std::max(rmax, radius[i]);
+  // Cells at least one interaction range wide, and not more cells than
+  // about one per disc (a sparse gas of tiny discs would otherwise need
+  // millions of empty cells).
+  const double cell = std::max(2.0 * rmax + skin, std::sqrt(Lx * Ly / double(std::max<std::size_t>(n, 1))));
+  // With fewer than 3 cells along x the stencil would see a cell twice:
+  // then use a single column.
+  int ncx = std::max(1, int(std::floor(Lx / cell)));
+  if (ncx < 3) ncx = 1;
+  const int ncy = std::max(1, int(std::floor(Ly / cell)));
+  const double sx = ncx / Lx, sy = ncy / Ly;
+  const std::size_t ncell = std::size_t(ncx) * ncy;
+
+  // Counting sort of discs into cells, in index order within a cell.
+  cell_of_.resize(n);
+  cell_start_.assign(ncell + 1, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    int cx = std::min(ncx - 1, std::max(0, int(x[i] * sx)));
+    int cy = std::min(ncy - 1, std::max(0, int(y[i] * sy)));
+    cell_of_[i] = std::uint32_t(cy * ncx + cx);
+    ++cell_start_[cell_of_[i] + 1];
+  }
+  for (std::size_t c = 0; c < ncell; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_items_.resize(n);
+  {
+    std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) cell_items_[fill[cell_of_[i]]++] = std::uint32_t(i);
+  }
+
+  offsets_.assign(n + 1, 0);
+  neighbors_.clear();
+  neighbors_.reserve(n * 8);
+  for (std::size_t i = 0; i < n; ++i) {
+    const int cx = int(cell_of_[i] % ncx), cy = int(cell_of_[i] / ncx);
+    int xs[3], nxs = 0;
+    if (ncx == 1) {
+      xs[nxs++] = 0;
+    } else {
+      for (int d = -1; d <= 1; ++d) xs[nxs++] = (cx + d + ncx) % ncx;
+    }
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int yy = cy + dy;
+      if (yy < 0 || yy >= ncy) continue;
+      for (int k = 0; k < nxs; ++k) {
+        const std::size_t c = std::size_t(yy) * ncx + xs[k];
+        for (std::uint32_t p = cell_start_[c]; p < cell_start_[c + 1]; ++p) {
+          const std::uint32_t j = cell_items_[p];
+          if (j == i) continue;
+          const double dx = minimum_image(x[i] - x[j], Lx);
+          const double dyv = y[i] - y[j];
+          const double rc = radius[i] + radius[j] + skin;
+          if (dx * dx + dyv * dyv < rc * rc) neighbors_.push_back(j);
+        }
+      }
+    }
+    offsets_[i + 1] = std::uint32_t(neighbors_.size());
+  }
+}
+
+}  // namespace trayseg

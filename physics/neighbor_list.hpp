@@ -1,0 +1,40 @@
+// Full Verlet neighbour list built from a cell list, for discs on a strip
+// periodic in x and bounded by walls in y. "Full": every pair (i, j) is
+// stored in the list of i and in the list of j, so that the force on each
+// disc is a sum in a fixed order over its own list. That makes the result
+// independent of how discs are split among threads.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+namespace trayseg {
+
+class NeighborList {
+ public:
+  // x must lie in [0, Lx); y may stray slightly outside [0, Ly].
+  // Stores j in the list of i when |r_i - r_j| < r_i + r_j + skin.
+  void build(const double* x, const double* y, const double* radius, std::size_t n, double Lx,
+             double Ly, double skin);
+
+  const std::uint32_t* begin(std::size_t i) const { return neighbors_.data() + offsets_[i]; }
+  const std::uint32_t* end(std::size_t i) const { return neighbors_.data() + offsets_[i + 1]; }
+  std::size_t pair_entries() const { return neighbors_.size(); }
+  std::uint64_t builds() const { return builds_; }
+
+ private:
+  std::vector<std::uint32_t> offsets_, neighbors_;
+  std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
+  std::uint64_t builds_ = 0;
+};
+
+// Minimum image along the periodic x axis; |dx| < Lx after a build.
+inline double minimum_image(double dx, double Lx) {
+  const double half = 0.5 * Lx;
+  if (dx > half) return dx - Lx;
+  if (dx < -half) return dx + Lx;
+  return dx;
+}
+
+}  // namespace trayseg

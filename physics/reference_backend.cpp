@@ -1,0 +1,263 @@
+// The reference backend: the paper's spring-dashpot model, integrated with a
+// symmetric splitting (kick-drift-OU-drift-kick, "BAOAB"):
+//
+//   B  v += dt/2 F(x_n, v*_n) / M          contact and wall forces
+//   A  x += dt/2 v
+//   O  v  = exact drag-and-noise update over dt (tray_bath.hpp)
+//   A  x += dt/2 v
+//      F(x_{n+1}, v*_{n+1}) with v* = the velocity at this point
+//   B  v += dt/2 F / M
+//
+// Second order in dt for the conservative part; the dashpot sees v*, the
+// velocity after the first kick and the OU step (LAMMPS's velocity-Verlet
+// does the same with its half-step velocity). Drag and noise are exact for
+// a free disc at any dt.
+#include "backend.hpp"
+#include "neighbor_list.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace trayseg {
+namespace {
+
+class ReferenceBackend final : public Backend {
+ public:
+  ReferenceBackend(const Model& m, const DiscState& init, const BackendOptions& opt)
+      : m_(m), opt_(opt), bath_(m.bath()) {
+    if (opt.threads < 1) throw std::invalid_argument("threads must be >= 1");
+    const std::size_t n = init.size();
+    x_ = init.x; y_ = init.y; vx_ = init.vx; vy_ = init.vy;
+    species_ = init.species; fixed_ = init.fixed;
+    radius_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      radius_[i] = 0.5 * init.diameter[i];
+      if (fixed_[i]) vx_[i] = vy_[i] = 0;
+    }
+    fx_.assign(n, 0); fy_.assign(n, 0);
+    wall_bottom_.assign(n, 0); wall_top_.assign(n, 0);
+    fixed_ix_.assign(n, 0); fixed_iy_.assign(n, 0);
+    for (int a = 0; a < kSpeciesCount; ++a) {
+      inv_mass_[a] = 1.0 / m.species[a].mass;
+      wall_gm_[a] = m.wall(a).gamma_meff;
+      for (int b = 0; b < kSpeciesCount; ++b) pair_gm_[a][b] = m.pair(a, b).gamma_meff;
+    }
+    rebuild();
+    compute_forces_serial();
+  }
+
+  std::string name() const override { return "reference"; }
+  std::uint64_t step_count() const override { return step_; }
+  const Model& model() const override { return m_; }
+
+  void set_fixed(std::size_t i, bool f) override {
+    fixed_.at(i) = f ? 1 : 0;
+    if (f) vx_[i] = vy_[i] = 0;
+  }
+
+  void read_state(DiscState& out) const override {
+    const std::size_t n = x_.size();
+    out.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      double xi = std::fmod(x_[i], m_.Lx);
+      if (xi < 0) xi += m_.Lx;
+      if (xi >= m_.Lx) xi -= m_.Lx;
+      out.x[i] = xi;
+      out.y[i] = y_[i];
+      out.vx[i] = vx_[i];
+      out.vy[i] = vy_[i];
+      out.diameter[i] = 2.0 * radius_[i];
+      out.species[i] = species_[i];
+      out.fixed[i] = fixed_[i];
+    }
+  }
+
+  void advance(std::uint64_t nsteps) override {
+    if (nsteps == 0) return;
+    const std::size_t n = x_.size();
+    const long ni = long(n);
+    const double dt = m_.dt, hdt = 0.5 * dt;
+    const double trigger = 0.25 * opt_.skin * opt_.skin;  // (skin/2)^2
+    const int nthreads = opt_.threads;
+    std::vector<double> thread_max(std::size_t(nthreads) * 8, 0.0);  // padded per thread
+
+    omp_set_dynamic(0);
+#pragma omp parallel num_threads(nthreads)
+    {
+      const int tid = omp_get_thread_num();
+      for (std::uint64_t s = 0; s < nsteps; ++s) {
+        const std::uint64_t step = step_ + s;
+        const TrayBath::StepCoefficients k = bath_.coefficients(step);
+        // The last kick of the previous step (done at the end of a block) and
+        // the first kick of this one, as two separate additions: the bits do
+        // not depend on how a run is split into blocks.
+        const bool pending = s > 0;
+        double dmax = 0;
+#pragma omp for schedule(static)
+        for (long li = 0; li < ni; ++li) {
+          const std::size_t i = std::size_t(li);
+          if (fixed_[i]) continue;
+          const int sp = species_[i];
+          const double ax = fx_[i] * inv_mass_[sp], ay = fy_[i] * inv_mass_[sp];
+          double vx = vx_[i], vy = vy_[i];
+          if (pending) { vx += hdt * ax; vy += hdt * ay; }
+          vx += hdt * ax;
+          vy += hdt * ay;
+          double x = x_[i] + hdt * vx, y = y_[i] + hdt * vy;
+          bath_.apply(k, sp, std::uint32_t(i), step, vx, vy);
+          x += hdt * vx;
+          y += hdt * vy;
+          x_[i] = x; y_[i] = y; vx_[i] = vx; vy_[i] = vy;
+          const double ddx = x - x0_[i], ddy = y - y0_[i];
+          dmax = std::max(dmax, ddx * ddx + ddy * ddy);
+        }
+        thread_max[std::size_t(tid) * 8] = dmax;
+#pragma omp barrier
+        double all = 0;
+        for (int t = 0; t < nthreads; ++t) all = std::max(all, thread_max[std::size_t(t) * 8]);
+        if (all > trigger) {
+#pragma omp single
+          rebuild();
+        }
+#pragma omp for schedule(static)
+        for (long li = 0; li < ni; ++li) force_on(std::size_t(li), dt);
+      }
+#pragma omp for schedule(static)
+      for (long li = 0; li < ni; ++li) {
+        const std::size_t i = std::size_t(li);
+        if (fixed_[i]) continue;
+        const int sp = species_[i];
+        vx_[i] += hdt * (fx_[i] * inv_mass_[sp]);
+        vy_[i] += hdt * (fy_[i] * inv_mass_[sp]);
+      }
+    }
+    step_ += nsteps;
+  }
+
+  Diagnostics take_diagnostics() override {
+    Diagnostics d;
+    d.elapsed = double(step_ - diag_step_) * m_.dt;
+    double bottom = 0, top = 0;
+    for (std::size_t i = 0; i < x_.size(); ++i) {
+      bottom += wall_bottom_[i];
+      top += wall_top_[i];
+      wall_bottom_[i] = wall_top_[i] = 0;
+      if (fixed_[i]) {
+        d.fixed_index.push_back(std::uint32_t(i));
+        d.fixed_force_x.push_back(d.elapsed > 0 ? fixed_ix_[i] / d.elapsed : fx_[i]);
+        d.fixed_force_y.push_back(d.elapsed > 0 ? fixed_iy_[i] / d.elapsed : fy_[i]);
+      }
+      fixed_ix_[i] = fixed_iy_[i] = 0;
+    }
+    if (d.elapsed > 0) {
+      d.wall_force_bottom = bottom / d.elapsed;
+      d.wall_force_top = top / d.elapsed;
+    }
+    d.max_overlap = max_overlap();
+    diag_step_ = step_;
+    return d;
+  }
+
+ private:
+  void rebuild() {
+    const std::size_t n = x_.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      if (x_[i] >= m_.Lx) x_[i] -= m_.Lx;
+      else if (x_[i] < 0) x_[i] += m_.Lx;
+      if (x_[i] >= m_.Lx || x_[i] < 0) {  // moved more than Lx: only a blown-up state does this
+        x_[i] = std::fmod(x_[i], m_.Lx);
+        if (x_[i] < 0) x_[i] += m_.Lx;
+      }
+    }
+    x0_ = x_;
+    y0_ = y_;
+    nl_.build(x_.data(), y_.data(), radius_.data(), n, m_.Lx, m_.Ly, opt_.skin);
+  }
+
+  void compute_forces_serial() {
+    for (std::size_t i = 0; i < x_.size(); ++i) force_on(i, 0.0);
+  }
+
+  // Force on disc i from its neighbours and the walls; accumulates the wall
+  // and fixed-disc impulses over dt (s).
+  void force_on(std::size_t i, double dt) {
+    const double xi = x_[i], yi = y_[i], vxi = vx_[i], vyi = vy_[i], ri = radius_[i];
+    const int si = species_[i];
+    const double kn = m_.kn, Lx = m_.Lx;
+    double fx = 0, fy = 0;
+    for (const std::uint32_t* p = nl_.begin(i); p != nl_.end(i); ++p) {
+      const std::uint32_t j = *p;
+      const double dx = minimum_image(xi - x_[j], Lx);
+      const double dy = yi - y_[j];
+      const double rc = ri + radius_[j];
+      const double r2 = dx * dx + dy * dy;
+      if (r2 >= rc * rc || r2 == 0.0) continue;
+      const double r = std::sqrt(r2);
+      const double nx = dx / r, ny = dy / r;
+      const double vn = (vxi - vx_[j]) * nx + (vyi - vy_[j]) * ny;
+      // A fixed disc is an infinite mass: m_eff is the moving partner's mass.
+      const double gm = fixed_[j]   ? wall_gm_[si]
+                        : fixed_[i] ? wall_gm_[species_[j]]
+                                    : pair_gm_[si][species_[j]];
+      const double f = kn * (rc - r) - gm * vn;
+      fx += f * nx;
+      fy += f * ny;
+    }
+    if (yi < ri) {  // wall y = 0, normal +y
+      const double f = kn * (ri - yi) - wall_gm_[si] * vyi;
+      fy += f;
+      wall_bottom_[i] += f * dt;
+    }
+    if (yi > m_.Ly - ri) {  // wall y = Ly, normal -y
+      const double f = kn * (yi + ri - m_.Ly) + wall_gm_[si] * vyi;
+      fy -= f;
+      wall_top_[i] += f * dt;
+    }
+    fx_[i] = fx;
+    fy_[i] = fy;
+    if (fixed_[i]) {
+      fixed_ix_[i] += fx * dt;
+      fixed_iy_[i] += fy * dt;
+    }
+  }
+
+  double max_overlap() const {
+    double worst = 0;
+    for (std::size_t i = 0; i < x_.size(); ++i) {
+      const double ri = radius_[i];
+      for (const std::uint32_t* p = nl_.begin(i); p != nl_.end(i); ++p) {
+        const std::uint32_t j = *p;
+        const double dx = minimum_image(x_[i] - x_[j], m_.Lx), dy = y_[i] - y_[j];
+        const double d = ri + radius_[j] - std::sqrt(dx * dx + dy * dy);
+        if (d > 0) worst = std::max(worst, d / (2.0 * std::min(ri, radius_[j])));
+      }
+      worst = std::max(worst, (ri - y_[i]) / (2.0 * ri));
+      worst = std::max(worst, (y_[i] + ri - m_.Ly) / (2.0 * ri));
+    }
+    return worst;
+  }
+
+  Model m_;
+  BackendOptions opt_;
+  TrayBath bath_;
+  std::vector<double> x_, y_, vx_, vy_, fx_, fy_, radius_, x0_, y0_;
+  std::vector<double> wall_bottom_, wall_top_, fixed_ix_, fixed_iy_;  // impulses (dyn s)
+  std::vector<std::uint8_t> species_, fixed_;
+  double inv_mass_[kSpeciesCount];        // 1/M (1/g)
+  double pair_gm_[kSpeciesCount][kSpeciesCount];  // gamma_n m_eff (g/s)
+  double wall_gm_[kSpeciesCount];         // same against a wall or fixed disc (g/s)
+  NeighborList nl_;
+  std::uint64_t step_ = 0, diag_step_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Backend> make_reference_backend(const Model& model, const DiscState& init,
+                                                const BackendOptions& options) {
+  return std::make_unique<ReferenceBackend>(model, init, options);
+}
+
+}  // namespace trayseg

@@ -1,0 +1,16 @@
+add_executable(trayseg_tests
+  test_contact.cpp
+  test_free_disc.cpp
+  test_noise.cpp
+  test_periodic.cpp
+  test_determinism.cpp
+  test_scenario.cpp
+  test_packing.cpp
+)
+target_link_libraries(trayseg_tests PRIVATE trayseg_app GTest::gtest_main)
+target_compile_definitions(trayseg_tests PRIVATE
+  TRAYSEG_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TRAYSEG_BINARY="$<TARGET_FILE:trayseg>")
+add_dependencies(trayseg_tests trayseg)
+include(GoogleTest)
+gtest_discover_tests(trayseg_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

@@ -1,0 +1,166 @@
+// Scenario files: every bad input is refused with a message that names the
+// key and what is allowed; the command line exits 2 and writes nothing.
+#include "initial_state.hpp"
+#include "scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+
+namespace trayseg {
+namespace {
+
+const std::string kBase = R"(
+[run]
+duration = 1.0
+[species.big]
+area_fraction = 0.30
+[species.small]
+area_fraction = 0.34
+)";
+
+std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
+  try {
+    parse_scenario(text, "bad.toml", sets);
+  } catch (const ScenarioError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Scenario, DefaultsAreThePapers) {
+  const Scenario s = parse_scenario(kBase, "ok.toml", {});
+  EXPECT_EQ(s.dt, 6e-6);
+  EXPECT_EQ(s.kn, 2e5);
+  EXPECT_EQ(s.restitution, 0.8);
+  EXPECT_EQ(s.Gamma, 0.2);
+  EXPECT_EQ(s.amplitude, 1.2);
+  EXPECT_EQ(s.frequency, 12.0);
+  EXPECT_EQ(s.big.mass, 1.0);
+  EXPECT_EQ(s.small.mass, 0.03);
+  EXPECT_EQ(s.big.drag, 0.28);
+  EXPECT_EQ(s.small.drag, 0.34);
+  EXPECT_EQ(s.small.diameter, 0.7);
+  EXPECT_EQ(s.small.diameter_sd, 0.119);
+  EXPECT_EQ(species_count(s.big, s.Lx, s.Ly), 306);
+  EXPECT_EQ(species_count(s.small, s.Lx, s.Ly), 687);
+  EXPECT_EQ(species_count(s.big, 320, 20), 2445);
+  EXPECT_EQ(species_count(s.small, 320, 20), 5495);
+}
+
+TEST(Scenario, ResolvedTomlReadsBackTheSame) {
+  const Scenario s = parse_scenario(kBase, "ok.toml", {"run.seed=42", "run.dt=1e-5"});
+  const Scenario t = parse_scenario(s.to_toml(), "resolved.toml", {});
+  EXPECT_EQ(t.to_toml().substr(t.to_toml().find('\n')), s.to_toml().substr(s.to_toml().find('\n')));
+  EXPECT_EQ(t.seed, 42u);
+  EXPECT_EQ(t.dt, 1e-5);
+}
+
+TEST(Scenario, SetOverridesWithTypes) {
+  const Scenario s = parse_scenario(kBase, "ok.toml",
+                                    {"run.backend=reference", "tray.amplitude=0", "species.small.count=10"});
+  EXPECT_EQ(s.amplitude, 0.0);
+  EXPECT_EQ(*s.small.count, 10);
+  EXPECT_FALSE(s.small.area_fraction.has_value());
+}
+
+struct Bad {
+  std::string text;
+  std::vector<std::string> sets;
+  std::vector<std::string> must_mention;
+};
+
+class BadInput : public ::testing::TestWithParam<Bad> {};
+
+TEST_P(BadInput, RefusedWithClearMessage) {
+  const Bad& b = GetParam();
+  const std::string msg = error_of(b.text, b.sets);
+  ASSERT_FALSE(msg.empty()) << "accepted: " << b.text;
+  for (const auto& word : b.must_mention) EXPECT_NE(msg.find(word), std::string::npos) << msg;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, BadInput,
+    ::testing::Values(
+        Bad{kBase + "[tray]\nLz = 3.0\n", {}, {"bad.toml", "unknown key 'tray.Lz'", "tray.Lx"}},
+        Bad{kBase + "[trays]\nLx = 3.0\n", {}, {"unknown table [trays]"}},
+        Bad{kBase, {"run.dt=fast"}, {"--set run.dt=fast", "run.dt", "must be a number"}},
+        Bad{kBase, {"run.dt=-1e-6"}, {"run.dt", "must be > 0", "(s)"}},
+        Bad{kBase, {"run.duration=0"}, {"run.duration", "must be > 0"}},
+        Bad{kBase, {"tray.Ly=0"}, {"tray.Ly", "must be > 0", "cm"}},
+        Bad{kBase, {"contact.restitution=1.5"}, {"contact.restitution", "(0, 1]"}},
+        Bad{kBase, {"run.seed=1.5"}, {"run.seed", "integer"}},
+        Bad{kBase, {"run.backend=lammps"}, {"run.backend", "\"reference\", \"box2d\""}},
+        Bad{kBase, {"init.kind=grid"}, {"init.kind", "\"mixed\", \"layers\", \"file\""}},
+        Bad{kBase, {"run.dtt=1"}, {"--set run.dtt=1", "unknown key", "run.dt"}},
+        Bad{kBase, {"species.big.area_fraction=0.6"}, {"total area fraction", "0.88"}},
+        Bad{kBase, {"init.kind=layers"}, {"layers", "0.68", "0.88"}},
+        Bad{kBase, {"run.dt=1e-3"}, {"run.dt", "stability limit", "small-small"}},
+        Bad{kBase, {"init.kind=file"}, {"not allowed", "init.kind"}},
+        Bad{"[init]\nkind = \"file\"\nfile = \"/no/such/dump\"\n", {}, {"init.file", "no such file"}},
+        Bad{"[species.big]\narea_fraction = 0.3\ncount = 5\n[species.small]\ncount = 3\n", {},
+            {"species.big", "exactly one of area_fraction or count"}},
+        Bad{kBase, {"species.small.diameter_sd=0.3"}, {"diameter_sd", "diameter / 3"}},
+        Bad{kBase, {"run.dump_interval=1e-7"}, {"run.dump_interval", "at least run.dt"}},
+        Bad{"[run\n", {}, {"bad.toml:1"}}));
+
+TEST(Scenario, CoarseStepWarns) {
+  std::vector<std::string> warnings;
+  parse_scenario(kBase, "ok.toml", {"run.dt=1e-4"}, &warnings);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("t_c/20"), std::string::npos);
+  warnings.clear();
+  parse_scenario(kBase, "ok.toml", {}, &warnings);
+  EXPECT_TRUE(warnings.empty());
+}
+
+// The command line: exit code 2, message on stderr, and no output folder.
+int run_cli(const std::string& args) {
+  const int rc = std::system((std::string(TRAYSEG_BINARY) + " " + args + " 2>/dev/null").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+TEST(ScenarioCli, BadInputExitsTwoAndWritesNothing) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "trayseg_cli_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    std::ofstream(dir / "bad.toml") << kBase << "[noise]\nGama = 0.2\n";
+  }
+  const fs::path out = dir / "out";
+  EXPECT_EQ(run_cli("run " + (dir / "bad.toml").string() + " --out " + out.string()), 2);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(run_cli("run " + (dir / "missing.toml").string() + " --out " + out.string()), 2);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(run_cli("run " + std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml --set run.dt=1 --out " +
+                    out.string()),
+            2);
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_EQ(run_cli("run --no-such-flag"), 2);
+  fs::remove_all(dir);
+}
+
+TEST(ScenarioCli, ShortRunWritesEveryOutput) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / "trayseg_cli_run";
+  fs::remove_all(out);
+  ASSERT_EQ(run_cli("run " + std::string(TRAYSEG_SOURCE_DIR) +
+                    "/scenarios/stripes.toml --set run.duration=0.01 --set run.dump_interval=0.005 "
+                    "--set run.series_interval=0.005 --no-progress --out " + out.string()),
+            0);
+  for (const char* f : {"scenario.toml", "dump.lammpstrj", "series.csv", "summary.json"})
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+  // The resolved scenario runs again as it is.
+  const Scenario again = load_scenario((out / "scenario.toml").string(), {});
+  EXPECT_EQ(again.duration, 0.01);
+  // A second run into the same folder is refused.
+  EXPECT_EQ(run_cli("run " + std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml --out " + out.string()), 2);
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace trayseg
