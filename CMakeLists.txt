@@ -25,6 +25,7 @@ find_package(nlohmann_json REQUIRED)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 
 add_subdirectory(physics)
+add_subdirectory(render)
 add_subdirectory(app)
 
 include(CTest)

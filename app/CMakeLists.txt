@@ -9,6 +9,7 @@ add_library(trayseg_app STATIC
 target_include_directories(trayseg_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(trayseg_app PUBLIC
   trayseg_physics
+  trayseg_render
   box2d::box2d
   Eigen3::Eigen
   opencv_core

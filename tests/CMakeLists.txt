@@ -6,6 +6,8 @@ add_executable(trayseg_tests
   test_determinism.cpp
   test_scenario.cpp
   test_packing.cpp
+  test_box2d.cpp
+  test_render.cpp
 )
 target_link_libraries(trayseg_tests PRIVATE trayseg_app GTest::gtest_main)
 target_compile_definitions(trayseg_tests PRIVATE

@@ -1,0 +1,2 @@
+// Placeholder until issue 4 lands.
+#pragma once

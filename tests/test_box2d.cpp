@@ -1,0 +1,1 @@
+// Box2D backend tests: issue 3 (placeholder, no tests yet).

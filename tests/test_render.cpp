@@ -1,0 +1,1 @@
+// Rendering tests: issue 4 (placeholder, no tests yet).
