@@ -56,7 +56,8 @@ const std::vector<Key>& schema() {
       {"noise.Gamma", RealRef(REF(Gamma)), Bound::NonNegative,
        "white-noise strength Gamma (g^2 cm^2 s^-3); 0 = no noise"},
       {"noise.distribution", StrRef(REF(noise_distribution)), Bound::Any,
-       "distribution of the unit-variance variates", {"gaussian", "uniform"}},
+       "unit-variance variates of the noise impulses: uniform (as LAMMPS fix langevin; 2.4x "
+       "faster than Box-Muller) or gaussian", {"uniform", "gaussian"}},
       {"species.big.mass", RealRef(REF(big.mass)), Bound::Positive, "disc mass M_b (g)"},
       {"species.big.drag", RealRef(REF(big.drag)), Bound::Positive, "tray drag mu_b (g/s)"},
       {"species.big.diameter", RealRef(REF(big.diameter)), Bound::Positive, "mean diameter (cm)"},

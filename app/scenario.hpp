@@ -49,7 +49,7 @@ struct Scenario {
 
   // [noise]
   double Gamma = 0.2;            // g^2 cm^2 s^-3
-  std::string noise_distribution = "gaussian";
+  std::string noise_distribution = "uniform";  // "uniform" (fast, the default) or "gaussian"
 
   SpeciesSpec big, small;
 

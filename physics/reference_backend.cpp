@@ -78,61 +78,41 @@ class ReferenceBackend final : public Backend {
   void advance(std::uint64_t nsteps) override {
     if (nsteps == 0) return;
     const std::size_t n = x_.size();
-    const long ni = long(n);
-    const double dt = m_.dt, hdt = 0.5 * dt;
-    const double trigger = 0.25 * opt_.skin * opt_.skin;  // (skin/2)^2
-    const int nthreads = opt_.threads;
+    const int nthreads = std::max(1, std::min<int>(opt_.threads, int(n / 64) + 1));
+    if (nthreads == 1) {
+      for (std::uint64_t s = 0; s < nsteps; ++s) {
+        const double d2 = first_half(0, n, step_ + s, s > 0);
+        if (d2 > rebuild_trigger()) rebuild();
+        forces(0, n);
+      }
+      final_kick(0, n);
+      step_ += nsteps;
+      return;
+    }
+    // One parallel region for the whole block; each thread owns a fixed
+    // range of discs. Two barriers per step: after the positions move, and
+    // after the forces are known.
     std::vector<double> thread_max(std::size_t(nthreads) * 8, 0.0);  // padded per thread
-
     omp_set_dynamic(0);
 #pragma omp parallel num_threads(nthreads)
     {
-      const int tid = omp_get_thread_num();
+      const std::size_t t = std::size_t(omp_get_thread_num()), chunk = (n + nthreads - 1) / nthreads;
+      const std::size_t lo = std::min(n, t * chunk), hi = std::min(n, lo + chunk);
       for (std::uint64_t s = 0; s < nsteps; ++s) {
-        const std::uint64_t step = step_ + s;
-        const TrayBath::StepCoefficients k = bath_.coefficients(step);
-        // The last kick of the previous step (done at the end of a block) and
-        // the first kick of this one, as two separate additions: the bits do
-        // not depend on how a run is split into blocks.
-        const bool pending = s > 0;
-        double dmax = 0;
-#pragma omp for schedule(static)
-        for (long li = 0; li < ni; ++li) {
-          const std::size_t i = std::size_t(li);
-          if (fixed_[i]) continue;
-          const int sp = species_[i];
-          const double ax = fx_[i] * inv_mass_[sp], ay = fy_[i] * inv_mass_[sp];
-          double vx = vx_[i], vy = vy_[i];
-          if (pending) { vx += hdt * ax; vy += hdt * ay; }
-          vx += hdt * ax;
-          vy += hdt * ay;
-          double x = x_[i] + hdt * vx, y = y_[i] + hdt * vy;
-          bath_.apply(k, sp, std::uint32_t(i), step, vx, vy);
-          x += hdt * vx;
-          y += hdt * vy;
-          x_[i] = x; y_[i] = y; vx_[i] = vx; vy_[i] = vy;
-          const double ddx = x - x0_[i], ddy = y - y0_[i];
-          dmax = std::max(dmax, ddx * ddx + ddy * ddy);
-        }
-        thread_max[std::size_t(tid) * 8] = dmax;
+        thread_max[t * 8] = first_half(lo, hi, step_ + s, s > 0);
 #pragma omp barrier
         double all = 0;
-        for (int t = 0; t < nthreads; ++t) all = std::max(all, thread_max[std::size_t(t) * 8]);
-        if (all > trigger) {
-#pragma omp single
+        for (int k = 0; k < nthreads; ++k) all = std::max(all, thread_max[std::size_t(k) * 8]);
+        if (all > rebuild_trigger()) {
+#pragma omp barrier
+#pragma omp master
           rebuild();
+#pragma omp barrier
         }
-#pragma omp for schedule(static)
-        for (long li = 0; li < ni; ++li) force_on(std::size_t(li), dt);
+        forces(lo, hi);
+#pragma omp barrier
       }
-#pragma omp for schedule(static)
-      for (long li = 0; li < ni; ++li) {
-        const std::size_t i = std::size_t(li);
-        if (fixed_[i]) continue;
-        const int sp = species_[i];
-        vx_[i] += hdt * (fx_[i] * inv_mass_[sp]);
-        vy_[i] += hdt * (fy_[i] * inv_mass_[sp]);
-      }
+      final_kick(lo, hi);
     }
     step_ += nsteps;
   }
@@ -162,6 +142,51 @@ class ReferenceBackend final : public Backend {
   }
 
  private:
+  double rebuild_trigger() const { return 0.25 * opt_.skin * opt_.skin; }  // (skin/2)^2 (cm^2)
+
+  // B (kick), A (drift), O (drag and noise), A (drift) for discs [lo, hi).
+  // `pending`: the previous step's last kick is still to be applied; it is
+  // a separate addition so that the bits do not depend on how a run is
+  // split into blocks. Returns the largest squared displacement since the
+  // last neighbour-list build (cm^2).
+  double first_half(std::size_t lo, std::size_t hi, std::uint64_t step, bool pending) {
+    const double hdt = 0.5 * m_.dt;
+    const TrayBath::StepCoefficients k = bath_.coefficients(step);
+    double dmax = 0;
+    for (std::size_t i = lo; i < hi; ++i) {
+      if (fixed_[i]) continue;
+      const int sp = species_[i];
+      const double ax = fx_[i] * inv_mass_[sp], ay = fy_[i] * inv_mass_[sp];
+      double vx = vx_[i], vy = vy_[i];
+      if (pending) { vx += hdt * ax; vy += hdt * ay; }
+      vx += hdt * ax;
+      vy += hdt * ay;
+      double x = x_[i] + hdt * vx, y = y_[i] + hdt * vy;
+      bath_.apply(k, sp, std::uint32_t(i), step, vx, vy);
+      x += hdt * vx;
+      y += hdt * vy;
+      x_[i] = x; y_[i] = y; vx_[i] = vx; vy_[i] = vy;
+      const double ddx = x - x0_[i], ddy = y - y0_[i];
+      dmax = std::max(dmax, ddx * ddx + ddy * ddy);
+    }
+    return dmax;
+  }
+
+  void forces(std::size_t lo, std::size_t hi) {
+    for (std::size_t i = lo; i < hi; ++i) force_on(i, m_.dt);
+  }
+
+  // The last B of a block, so that read_state sees full-step velocities.
+  void final_kick(std::size_t lo, std::size_t hi) {
+    const double hdt = 0.5 * m_.dt;
+    for (std::size_t i = lo; i < hi; ++i) {
+      if (fixed_[i]) continue;
+      const int sp = species_[i];
+      vx_[i] += hdt * (fx_[i] * inv_mass_[sp]);
+      vy_[i] += hdt * (fy_[i] * inv_mass_[sp]);
+    }
+  }
+
   void rebuild() {
     const std::size_t n = x_.size();
     for (std::size_t i = 0; i < n; ++i) {

@@ -71,11 +71,20 @@ TEST_P(HeadOn, RestitutionAndContactTime) {
   }
 }
 
+std::string case_name(const ::testing::TestParamInfo<std::tuple<Case, double>>& info) {
+  const char* names[] = {"big", "small"};
+  const Case c = std::get<0>(info.param);
+  const double v = std::get<1>(info.param);
+  return std::string(names[c.a]) + "_" + (c.b < 0 ? "wall" : names[c.b]) + "_v" +
+         std::to_string(int(v * 10)) + "mm_per_s";
+}
+
 INSTANTIATE_TEST_SUITE_P(
     PairsAndWall, HeadOn,
     ::testing::Combine(::testing::Values(Case{0, 0, 4.98}, Case{0, 1, 1.202}, Case{1, 1, 0.863},
                                          Case{0, -1, 0}, Case{1, -1, 0}),
-                       ::testing::Values(0.1, 10.0, 200.0)));
+                       ::testing::Values(0.1, 10.0, 200.0)),
+    case_name);
 
 TEST(ContactLaw, CoefficientsOfPhysicsMd) {
   const Model m = paper_model(6e-6, false, false);

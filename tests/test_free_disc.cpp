@@ -52,9 +52,9 @@ TEST_P(FreeDisc, MatchesEquationFive) {
   DiscState d;
   add_disc(d, e.species, e.species == 0 ? 1.0 : 0.7, 20.0, 10.0, 0.0, 0.0);
   auto b = make_reference_backend(m, d, BackendOptions{});
-  // Let the start-up transient decay: 12 relaxation times.
+  // Let the start-up transient decay: 8 relaxation times (e^-8 = 3e-4).
   const double tau = m.species[e.species].mass / m.species[e.species].drag;
-  b->advance(std::uint64_t(std::ceil(12 * tau / dt)));
+  b->advance(std::uint64_t(std::ceil(8 * tau / dt)));
   const double w = m.drive.omega(), period = 1.0 / m.drive.frequency;
   const std::uint64_t per_sample = std::max<std::uint64_t>(1, std::uint64_t(period / 200 / dt));
   std::vector<double> t, vx, x;
@@ -84,7 +84,12 @@ TEST_P(FreeDisc, MatchesEquationFive) {
 INSTANTIATE_TEST_SUITE_P(SmallAndBig, FreeDisc,
                          ::testing::Combine(::testing::Values(Expect{1, 13.45, 0.1784, 81.5},
                                                               Expect{0, 0.336, 0.0045, 89.8}),
-                                            ::testing::Values(6e-6, 1e-4, 4e-4)));
+                                            ::testing::Values(6e-6, 1e-4, 4e-4)),
+                         [](const auto& info) {
+                           const Expect e = std::get<0>(info.param);
+                           return std::string(e.species == 0 ? "big" : "small") + "_dt" +
+                                  std::to_string(int(std::get<1>(info.param) * 1e6)) + "us";
+                         });
 
 TEST(TrayDrive, AmplitudeOfPhysicsMd) {
   const TrayDrive d{1.2, 12.0};

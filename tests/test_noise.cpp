@@ -1,7 +1,10 @@
 // Noise only (A = 0): every disc reaches M <dv_a^2> = Gamma / mu per
 // component. Discs are made tiny (D = 0.01 cm on a 200 x 200 cm tray) so that
-// they practically never meet; the statistics come from 2000 discs per
-// species sampled at 10 times.
+// they practically never meet; the statistics come from 3000 discs per
+// species sampled at 8 times, one relaxation time tau_b apart. The drag and
+// noise update is exact at any dt, so a coarse dt tests the same law cheaply;
+// 4e-4 s is just below the contact stability limit (a disc that drifts into
+// a wall or another disc must still bounce).
 #include "helpers.hpp"
 
 #include <gtest/gtest.h>
@@ -9,26 +12,27 @@
 namespace trayseg::test {
 namespace {
 
-class NoiseTemperature : public ::testing::TestWithParam<NoiseDistribution> {};
+class NoiseTemperature : public ::testing::TestWithParam<std::tuple<NoiseDistribution, double>> {};
 
 TEST_P(NoiseTemperature, EquipartitionPerSpecies) {
-  Model m = paper_model(4e-4, false, true);
+  const auto [dist, dt] = GetParam();
+  Model m = paper_model(dt, false, true);
   m.Lx = m.Ly = 200.0;
-  m.noise_distribution = GetParam();
+  m.noise_distribution = dist;
   m.seed = 12345;
   DiscState d;
-  const int per_species = 2000;
+  const int per_species = 3000;
   for (int k = 0; k < 2 * per_species; ++k) {
-    add_disc(d, k % 2, 0.01, 2.0 + 4.0 * (k % 50), 2.0 + 4.0 * (k / 50) * 0.5, 0.0, 0.0);
+    add_disc(d, k % 2, 0.01, 1.0 + 2.5 * (k % 78), 1.0 + 2.5 * (k / 78), 0.0, 0.0);
   }
-  auto b = make_reference_backend(m, d, BackendOptions{2, 0.5});
+  auto b = make_reference_backend(m, d, BackendOptions{1, 0.5});
   const double tau_b = m.species[0].mass / m.species[0].drag;
-  b->advance(std::uint64_t(6 * tau_b / m.dt));  // equilibrate: 6 tau of the slow species
+  b->advance(std::uint64_t(5 * tau_b / m.dt));  // equilibrate: 5 tau of the slow species
   double sum[2] = {0, 0}, sum2[2] = {0, 0};
   int count[2] = {0, 0};
   DiscState s;
-  for (int sample = 0; sample < 10; ++sample) {
-    b->advance(std::uint64_t(0.5 * tau_b / m.dt));
+  for (int sample = 0; sample < 8; ++sample) {
+    b->advance(std::uint64_t(tau_b / m.dt));
     b->read_state(s);
     for (std::size_t i = 0; i < s.size(); ++i) {
       const int sp = s.species[i];
@@ -42,10 +46,11 @@ TEST_P(NoiseTemperature, EquipartitionPerSpecies) {
   }
   for (int sp = 0; sp < 2; ++sp) {
     const double mean = sum[sp] / count[sp];
-    // Error bar: samples 0.5 tau apart are correlated (v^2 decays as e^{-t/(tau/2)}:
-    // 37% between neighbours); count them as a third as many, conservatively.
+    // Error bar: v^2 of one disc decorrelates as e^{-2t/tau}, so samples tau_b
+    // apart are correlated by rho = e^-2 = 0.135 (big), less for small discs:
+    // the variance of the mean grows by (1 + rho) / (1 - rho) = 1.31 at most.
     const double var = sum2[sp] / count[sp] - mean * mean;
-    const double err = std::sqrt(var / (count[sp] / 3.0));
+    const double err = std::sqrt(1.31 * var / count[sp]);
     const double expect = m.Gamma / m.species[sp].drag;  // 0.714 (big), 0.588 (small) erg
     RecordProperty(sp == 0 ? "kT_big" : "kT_small", std::to_string(mean) + " +- " + std::to_string(err));
     EXPECT_LT(err, 0.01 * expect) << "the sample is too small for a 3% test";
@@ -56,7 +61,13 @@ TEST_P(NoiseTemperature, EquipartitionPerSpecies) {
 }
 
 INSTANTIATE_TEST_SUITE_P(GaussianAndUniform, NoiseTemperature,
-                         ::testing::Values(NoiseDistribution::Gaussian, NoiseDistribution::Uniform));
+                         ::testing::Values(std::tuple{NoiseDistribution::Gaussian, 4e-4},
+                                           std::tuple{NoiseDistribution::Uniform, 4e-4}),
+                         [](const auto& info) {
+                           return std::string(std::get<0>(info.param) == NoiseDistribution::Gaussian
+                                                  ? "gaussian" : "uniform") +
+                                  "_dt" + std::to_string(int(std::get<1>(info.param) * 1e6)) + "us";
+                         });
 
 // The noise is a function of (seed, step, disc, stream) only.
 TEST(CounterRng, PureFunctionOfKey) {

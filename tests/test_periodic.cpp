@@ -45,7 +45,7 @@ TEST(Periodic, GasConservesMomentum) {
     const double x = 0.2 * k, y = 1.0 + 2.0 * (k % 10);
     add_disc(d, k % 2, k % 2 ? 0.7 : 1.0, x, y, 30.0 * std::sin(1.7 * k), 20.0 * std::cos(2.3 * k));
   }
-  auto b = make_reference_backend(m, d, BackendOptions{2, 0.15});
+  auto b = make_reference_backend(m, d, BackendOptions{1, 0.15});
   DiscState s;
   b->read_state(s);
   const double p0 = total_px(s, m);

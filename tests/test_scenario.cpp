@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <sys/wait.h>
 
 namespace trayseg {
@@ -72,6 +73,11 @@ struct Bad {
   std::vector<std::string> sets;
   std::vector<std::string> must_mention;
 };
+
+void PrintTo(const Bad& b, std::ostream* os) {
+  *os << "text of " << b.text.size() << " chars";
+  for (const auto& x : b.sets) *os << " --set " << x;
+}
 
 class BadInput : public ::testing::TestWithParam<Bad> {};
 
@@ -160,6 +166,34 @@ TEST(ScenarioCli, ShortRunWritesEveryOutput) {
   // A second run into the same folder is refused.
   EXPECT_EQ(run_cli("run " + std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml --out " + out.string()), 2);
   fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace trayseg
+
+namespace trayseg {
+namespace {
+
+// Every scenario file of the repository loads; the continuations read a dump.
+TEST(ScenarioFiles, AllLoad) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(TRAYSEG_SOURCE_DIR) / "scenarios";
+  const fs::path dump = fs::temp_directory_path() / "trayseg_scenarios_test.lammpstrj";
+  {
+    std::ofstream(dump) << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp ff pp\n"
+                           "0 40\n0 20\n-0.5 0.5\nITEM: ATOMS id type radius x y vx vy\n1 1 0.5 3 4 0 0\n";
+  }
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (e.path().extension() != ".toml") continue;
+    ++n;
+    std::vector<std::string> sets;
+    const std::string text = [&] { std::ifstream in(e.path()); std::stringstream ss; ss << in.rdbuf(); return ss.str(); }();
+    if (text.find("kind = \"file\"") != std::string::npos) sets.push_back("init.file=" + dump.string());
+    EXPECT_NO_THROW(load_scenario(e.path().string(), sets)) << e.path();
+  }
+  EXPECT_GE(n, 6);
+  fs::remove(dump);
 }
 
 }  // namespace
