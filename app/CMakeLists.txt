@@ -4,6 +4,7 @@ add_library(trayseg_app STATIC
   dump.cpp
   initial_state.cpp
   run.cpp
+  run_folder.cpp
   scenario.cpp
 )
 target_include_directories(trayseg_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,6 +1,7 @@
 // trayseg: granular mixtures on a horizontally oscillating tray.
 #include "bench.hpp"
 #include "run.hpp"
+#include "run_folder.hpp"
 
 #include <CLI/CLI.hpp>
 
@@ -19,6 +20,18 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   run_cmd->add_flag("--force", run.force, "write into a non-empty output folder");
   run_cmd->add_flag("!--no-progress", run.progress, "no progress line on stderr");
+  run_cmd->add_flag("!--no-video", run.video, "no video.mp4 and no PNG snapshots");
+
+  std::string render_dir;
+  trayseg::RunRenderOptions render;
+  double render_fps = 0;
+  auto* render_cmd = app.add_subcommand("render", "render a run folder's dump to video.mp4 (one frame per dump frame)");
+  render_cmd->add_option("dir", render_dir, "run folder")->required()->check(CLI::ExistingDirectory);
+  render_cmd->add_option("--fps", render_fps, "frames per second (default: the scenario's video.fps)")
+      ->check(CLI::PositiveNumber);
+  render_cmd->add_option("--stride", render.stride, "use every n-th dump frame")->check(CLI::PositiveNumber);
+  render.video = "render.mp4";  // never replaces the video.mp4 written live by run
+  render_cmd->add_option("--video", render.video, "file name of the video inside the folder (default render.mp4)");
 
   trayseg::BenchOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "particle-steps per second on 1 and 2 threads");
@@ -37,5 +50,24 @@ int main(int argc, char** argv) {
   }
   if (*run_cmd) return trayseg::run_command(run);
   if (*bench_cmd) return trayseg::bench_command(bench);
+  if (*render_cmd) {
+    try {
+      // The [video] keys of the run's resolved scenario; its init.file may have moved.
+      const trayseg::Scenario s =
+          trayseg::load_scenario(render_dir + "/scenario.toml", {}, nullptr, /*check_files=*/false);
+      render.frame = trayseg::render_options(s);
+      render.fps = render_fps > 0 ? render_fps : s.video_fps;
+      const auto r = trayseg::render_run_folder(render_dir, render);
+      std::cerr << "wrote " << r.video_path << ": " << r.frames << " frames, " << r.codec << ", "
+                << r.size.width << "x" << r.size.height << ", " << r.ms_per_frame << " ms per frame\n";
+      return 0;
+    } catch (const trayseg::ScenarioError& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return trayseg::kExitBadInput;
+    } catch (const std::exception& e) {
+      std::cerr << "error: " << e.what() << "\n";
+      return trayseg::kExitFailure;
+    }
+  }
   return trayseg::kExitBadInput;
 }

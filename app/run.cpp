@@ -4,6 +4,7 @@
 #include "initial_state.hpp"
 #include "observables.hpp"
 #include "progress.hpp"
+#include "video.hpp"
 
 #include <CLI/Version.hpp>
 #include <Eigen/Core>
@@ -20,6 +21,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <algorithm>
 #include <thread>
 
 namespace trayseg {
@@ -60,7 +62,25 @@ std::vector<std::pair<std::string, std::string>> library_versions() {
   };
 }
 
+RenderOptions render_options(const Scenario& s) {
+  RenderOptions r;
+  r.pixels_per_cm = s.video_pixels_per_cm;
+  r.color = s.video_color == "speed" ? ColorMode::Speed : ColorMode::Species;
+  r.view = s.video_view == "window" ? ViewMode::Window
+           : s.video_view == "fold" ? ViewMode::Fold
+                                    : ViewMode::Full;
+  r.window_x0 = s.video_window_x0;
+  r.window_width = s.video_window_width;
+  return r;
+}
+
 namespace {
+
+std::string snapshot_name(double t) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "snapshot_%gs.png", t);
+  return buf;
+}
 
 struct SeriesWriter {
   std::ofstream out;
@@ -124,8 +144,39 @@ int run_command(const RunOptions& o) {
       std::max<std::uint64_t>(1, std::llround(s.series_interval / s.dt));
   const std::size_t n = init.size();
 
+  const std::uint64_t frame_every =
+      std::max<std::uint64_t>(1, std::llround(s.video_frame_interval() / s.dt));
+  std::vector<std::uint64_t> snapshot_steps;
+  for (double t : s.video_snapshots) snapshot_steps.push_back(std::uint64_t(std::llround(t / s.dt)));
+  std::sort(snapshot_steps.begin(), snapshot_steps.end());
+
   DiscState state;
   backend->read_state(state);
+  RenderOptions ropt = render_options(s);
+  ropt.overlay_text = settings_text(backend->name(), m, state);
+  VideoSink video;
+  double render_seconds = 0;
+  auto render_now = [&](bool to_video, bool snapshot) {
+    const auto r0 = clock::now();
+    const cv::Mat frame = render_frame(state, m, backend->time(), ropt);
+    if (to_video) video.add(frame);
+    if (snapshot) write_png((out / snapshot_name(double(backend->step_count()) * s.dt)).string(), frame);
+    render_seconds += std::chrono::duration<double>(clock::now() - r0).count();
+  };
+  if (o.video) {
+    try {
+      const std::string codec = video.open((out / "video.mp4").string(), s.video_fps,
+                                           frame_layout(m.Lx, m.Ly, ropt).size);
+      if (codec != "avc1")
+        std::cerr << "warning: H.264 (avc1) is not available; video.mp4 is written as " << codec << "\n";
+    } catch (const std::exception& e) {
+      std::cerr << "warning: no video: " << e.what() << "\n";
+    }
+  }
+  auto snapshot_due = [&](std::uint64_t st) {
+    return o.video && std::binary_search(snapshot_steps.begin(), snapshot_steps.end(), st);
+  };
+  if (video.is_open() || snapshot_due(0)) render_now(video.is_open(), snapshot_due(0));
   write_dump_frame(dump, 0.0, 0, m.Lx, m.Ly, state);
   series.row(0.0, species_kinetics(state, m), backend->take_diagnostics(), m.Lx, false);
 
@@ -136,8 +187,11 @@ int run_command(const RunOptions& o) {
   std::string failure;
   while (step < total) {
     auto next_multiple = [&](std::uint64_t every) { return (step / every + 1) * every; };
-    const std::uint64_t next = std::min({total, next_multiple(dump_every),
-                                         next_multiple(series_every), step + chunk});
+    std::uint64_t next = std::min({total, next_multiple(dump_every), next_multiple(series_every),
+                                   step + chunk});
+    if (video.is_open()) next = std::min(next, next_multiple(frame_every));
+    const auto snap = std::upper_bound(snapshot_steps.begin(), snapshot_steps.end(), step);
+    if (o.video && snap != snapshot_steps.end()) next = std::min(next, *snap);
     const auto c0 = clock::now();
     backend->advance(next - step);
     // Aim at about 0.2 s of wall time per chunk, so that progress stays live.
@@ -146,7 +200,10 @@ int run_command(const RunOptions& o) {
     step = next;
     const bool at_series = step % series_every == 0 || step == total;
     const bool at_dump = step % dump_every == 0 || step == total;
-    if (at_series || at_dump) backend->read_state(state);
+    const bool at_frame = video.is_open() && step % frame_every == 0;
+    const bool at_snapshot = snapshot_due(step);
+    if (at_series || at_dump || at_frame || at_snapshot) backend->read_state(state);
+    if (at_frame || at_snapshot) render_now(at_frame, at_snapshot);
     if (at_series) {
       const auto k = species_kinetics(state, m);
       series.row(backend->time(), k, backend->take_diagnostics(), m.Lx, true);
@@ -166,6 +223,9 @@ int run_command(const RunOptions& o) {
   progress.finish(backend->time(), s.duration, wall, double(step) * double(n));
   dump.close();
   series.out.close();
+  const std::size_t video_frames = video.frame_count();
+  const std::string codec = video.codec();
+  video.close();
 
   nlohmann::ordered_json j;
   j["scenario"] = s.source;
@@ -182,16 +242,24 @@ int run_command(const RunOptions& o) {
   j["count_small"] = std::count(init.species.begin(), init.species.end(), 1);
   j["area_fraction_big"] = area_fraction(init, 0, s.Lx, s.Ly);
   j["area_fraction_small"] = area_fraction(init, 1, s.Lx, s.Ly);
-  j["particle_steps_per_second"] = wall > 0 ? double(step) * double(n) / wall : 0.0;
+  // Speed of the physics alone: rendering and encoding time taken out.
+  const double physics_wall = wall - render_seconds;
+  j["particle_steps_per_second"] = physics_wall > 0 ? double(step) * double(n) / physics_wall : 0.0;
   j["wall_seconds_per_simulated_second"] = backend->time() > 0 ? wall / backend->time() : 0.0;
   j["threads"] = threads;
+  if (!codec.empty()) {
+    j["video"] = {{"file", "video.mp4"}, {"codec", codec}, {"frames", video_frames},
+                  {"fps", s.video_fps}, {"speedup", s.video_speedup}};
+  }
+  j["render_wall_time"] = render_seconds;
   j["seed"] = s.seed;
   nlohmann::ordered_json v;
   for (const auto& [k, ver] : library_versions()) v[k] = ver;
   j["versions"] = v;
   std::ofstream(out / "summary.json") << j.dump(2) << "\n";
   if (!failure.empty()) std::cerr << "error: " << failure << "\n";
-  std::cerr << "wrote " << out.string() << "/{scenario.toml,dump.lammpstrj,series.csv,summary.json}\n";
+  std::cerr << "wrote " << out.string() << "/{scenario.toml,dump.lammpstrj,series.csv,summary.json"
+            << (codec.empty() ? "" : ",video.mp4") << "}\n";
   return status;
 }
 

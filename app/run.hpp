@@ -2,6 +2,7 @@
 #pragma once
 
 #include "backend.hpp"
+#include "renderer.hpp"
 #include "scenario.hpp"
 
 #include <memory>
@@ -22,7 +23,11 @@ struct RunOptions {
   int threads = 0;                    // 0 = all cores
   bool force = false;                 // allow writing into a non-empty folder
   bool progress = true;               // progress line on stderr
+  bool video = true;                  // write video.mp4 and the snapshots
 };
+
+// Frame options from the scenario's [video] keys.
+RenderOptions render_options(const Scenario& s);
 
 // Physics backend selected by the scenario; throws ScenarioError if it is unknown.
 std::unique_ptr<Backend> make_backend(const Scenario& s, const DiscState& init, int threads);

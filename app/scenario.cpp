@@ -22,7 +22,8 @@ using IntRef = std::int64_t& (*)(Scenario&);
 using OptIntRef = std::optional<std::int64_t>& (*)(Scenario&);
 using SeedRef = std::uint64_t& (*)(Scenario&);
 using StrRef = std::string& (*)(Scenario&);
-using Ref = std::variant<RealRef, OptRealRef, IntRef, OptIntRef, SeedRef, StrRef>;
+using RealListRef = std::vector<double>& (*)(Scenario&);
+using Ref = std::variant<RealRef, OptRealRef, IntRef, OptIntRef, SeedRef, StrRef, RealListRef>;
 
 enum class Bound { Any, Positive, NonNegative, Fraction01, OpenFraction, Restitution };
 
@@ -86,6 +87,22 @@ const std::vector<Key>& schema() {
        "frame of that dump, 0-based; -1 = the last"},
       {"reference.skin", RealRef(REF(skin)), Bound::Positive,
        "neighbour-list skin of the reference backend (cm)"},
+      {"video.fps", RealRef(REF(video_fps)), Bound::Positive, "frames per second of video.mp4 (1/s)"},
+      {"video.speedup", RealRef(REF(video_speedup)), Bound::Positive,
+       "simulated seconds per second of video (1)"},
+      {"video.pixels_per_cm", RealRef(REF(video_pixels_per_cm)), Bound::Positive,
+       "scale (px/cm), lowered to fit 1920 px"},
+      {"video.color", StrRef(REF(video_color)), Bound::Any,
+       "disc colours: species (Okabe-Ito blue/orange) or speed (viridis, 0-20 cm/s)",
+       {"species", "speed"}},
+      {"video.view", StrRef(REF(video_view)), Bound::Any,
+       "full tray, a window of it (paper Fig. 4), or the length folded into rows",
+       {"full", "window", "fold"}},
+      {"video.window_x0", RealRef(REF(video_window_x0)), Bound::Any, "window: left edge (cm)"},
+      {"video.window_width", RealRef(REF(video_window_width)), Bound::NonNegative,
+       "window: width (cm); 0 = Lx/4"},
+      {"video.snapshots", RealListRef(REF(video_snapshots)), Bound::NonNegative,
+       "times of PNG snapshots snapshot_<t>s.png (s)"},
   };
   return keys;
 }
@@ -187,6 +204,18 @@ void assign(Scenario& s, const Key& k, const toml::node& n, const Context& c) {
           check_bound(c, k, double(v), text);
           if constexpr (std::is_same_v<R, SeedRef>) ref(s) = std::uint64_t(v);
           else ref(s) = v;
+        } else if constexpr (std::is_same_v<R, RealListRef>) {
+          const toml::array* a = n.as_array();
+          if (!a) fail(c, k.path, text, std::string("must be an array of numbers (") + k.doc + ")");
+          std::vector<double> out;
+          for (const toml::node& e : *a) {
+            if (!e.is_number())
+              fail(c, k.path, text, std::string("must be an array of numbers (") + k.doc + ")");
+            const double v = e.is_integer() ? double(*e.value<std::int64_t>()) : *e.value<double>();
+            check_bound(c, k, v, text);
+            out.push_back(v);
+          }
+          ref(s) = out;
         } else {
           if (!n.is_string()) fail(c, k.path, text, std::string("must be a string (") + k.doc + ")");
           const std::string v = *n.value<std::string>();
@@ -211,7 +240,7 @@ void walk(Scenario& s, const toml::table& t, const std::string& prefix, const Co
     if (const toml::table* sub = node.as_table()) {
       if (known_keys_under(path + ".").empty())
         throw ScenarioError(c.where + ": unknown table [" + path + "]; tables are [run], [tray], "
-                            "[contact], [noise], [species.big], [species.small], [init], [reference]");
+                            "[contact], [noise], [species.big], [species.small], [init], [reference], [video]");
       walk(s, *sub, path + ".", c);
       continue;
     }
@@ -253,7 +282,7 @@ void check_species(const Scenario& s, const SpeciesSpec& sp, const std::string& 
                         " cm, so that every drawn diameter is positive");
 }
 
-void check_consistency(const Scenario& s, std::vector<std::string>* warnings) {
+void check_consistency(const Scenario& s, std::vector<std::string>* warnings, bool check_files) {
   const std::string& w = s.source;
   check_species(s, s.big, "big", w);
   check_species(s, s.small, "small", w);
@@ -264,7 +293,7 @@ void check_consistency(const Scenario& s, std::vector<std::string>* warnings) {
     namespace fs = std::filesystem;
     fs::path p = s.init_file;
     if (fs::is_directory(p)) p /= "dump.lammpstrj";
-    if (!fs::is_regular_file(p))
+    if (check_files && !fs::is_regular_file(p))
       throw ScenarioError(w + ": key 'init.file' = \"" + s.init_file + "\": no such file (" +
                           p.string() + ")");
   } else if (!s.init_file.empty()) {
@@ -279,6 +308,14 @@ void check_consistency(const Scenario& s, std::vector<std::string>* warnings) {
     if (v < s.dt)
       throw ScenarioError(w + ": key '" + key + "' = " + format_real(v) +
                           ": must be at least run.dt = " + format_real(s.dt) + " s");
+  if (s.video_frame_interval() < s.dt)
+    throw ScenarioError(w + ": keys 'video.speedup' / 'video.fps': a frame every " +
+                        format_real(s.video_frame_interval()) + " s of simulated time is less than "
+                        "run.dt = " + format_real(s.dt) + " s");
+  for (double t : s.video_snapshots)
+    if (t > s.duration && warnings)
+      warnings->push_back("video.snapshots: " + format_real(t) + " s is after the end of the run (" +
+                          format_real(s.duration) + " s); no snapshot will be taken then");
   const double dmax = std::max(s.big.diameter + 3 * s.big.diameter_sd,
                                s.small.diameter + 3 * s.small.diameter_sd);
   if (s.Lx < 4 * dmax)
@@ -401,6 +438,11 @@ std::string Scenario::to_toml() const {
           else if constexpr (std::is_same_v<R, OptRealRef>) value = v ? format_real(*v) : "";
           else if constexpr (std::is_same_v<R, OptIntRef>) value = v ? std::to_string(*v) : "";
           else if constexpr (std::is_same_v<R, StrRef>) value = format_string(v);
+          else if constexpr (std::is_same_v<R, RealListRef>) {
+            value = "[";
+            for (std::size_t i = 0; i < v.size(); ++i) value += (i ? ", " : "") + format_real(v[i]);
+            value += "]";
+          }
           else value = std::to_string(v);
         },
         k.ref);
@@ -416,7 +458,7 @@ std::string Scenario::to_toml() const {
 
 Scenario parse_scenario(const std::string& text, const std::string& name,
                         const std::vector<std::string>& overrides,
-                        std::vector<std::string>* warnings) {
+                        std::vector<std::string>* warnings, bool check_files) {
   toml::table t;
   try {
     t = toml::parse(text, name);
@@ -439,17 +481,17 @@ Scenario parse_scenario(const std::string& text, const std::string& name,
     if (key == "species.small.count") s.small.area_fraction.reset();
     if (key == "species.small.area_fraction") s.small.count.reset();
   }
-  check_consistency(s, warnings);
+  check_consistency(s, warnings, check_files);
   return s;
 }
 
 Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides,
-                       std::vector<std::string>* warnings) {
+                       std::vector<std::string>* warnings, bool check_files) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ScenarioError(file + ": cannot open scenario file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_scenario(ss.str(), file, overrides, warnings);
+  return parse_scenario(ss.str(), file, overrides, warnings, check_files);
 }
 
 }  // namespace trayseg

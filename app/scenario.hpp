@@ -61,6 +61,19 @@ struct Scenario {
   // [reference]
   double skin = 0.15;            // neighbour-list skin (cm)
 
+  // [video]
+  double video_fps = 25;              // frames per second of video.mp4 (1/s)
+  double video_speedup = 5;           // simulated seconds per second of video (1)
+  double video_pixels_per_cm = 20;    // scale (px/cm), lowered to fit 1920 px
+  std::string video_color = "species";  // "species" | "speed"
+  std::string video_view = "full";      // "full" | "window" | "fold"
+  double video_window_x0 = 0;         // window: left edge (cm)
+  double video_window_width = 0;      // window: width (cm); 0 = Lx/4
+  std::vector<double> video_snapshots;  // times of PNG snapshots (s)
+
+  // Simulated time between two video frames (s).
+  double video_frame_interval() const { return video_speedup / video_fps; }
+
   Model model() const;
   // The resolved scenario as TOML, every key present, with units as comments.
   std::string to_toml() const;
@@ -69,11 +82,13 @@ struct Scenario {
 // Parse FILE, apply "key=value" overrides, check every key and value.
 // Throws ScenarioError. Warnings (valid but questionable values) go to *warnings.
 Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides,
-                       std::vector<std::string>* warnings = nullptr);
+                       std::vector<std::string>* warnings = nullptr, bool check_files = true);
 
 // Same from TOML text (for tests); `name` stands for the file in messages.
+// check_files = false skips the existence check of init.file (for reading
+// the resolved scenario of a finished run whose input has moved).
 Scenario parse_scenario(const std::string& text, const std::string& name,
                         const std::vector<std::string>& overrides,
-                        std::vector<std::string>* warnings = nullptr);
+                        std::vector<std::string>* warnings = nullptr, bool check_files = true);
 
 }  // namespace trayseg

@@ -1,1 +1,586 @@
-// Rendering tests: issue 4 (placeholder, no tests yet).
+// Rendering (issue 4): frames show each species in its colour where the discs
+// are and the floor elsewhere, discs across the periodic seam on both sides,
+// the ruler moving with x_tray(t); videos are H.264 with the frames asked for;
+// a frame rendered from a dump equals the frame rendered from the live state.
+#include "dump.hpp"
+#include "helpers.hpp"
+#include "initial_state.hpp"
+#include "renderer.hpp"
+#include "run_folder.hpp"
+#include "scenario.hpp"
+#include "video.hpp"
+
+#include <gtest/gtest.h>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <random>
+#include <sstream>
+#include <time.h>
+#include <unistd.h>
+
+namespace trayseg::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const TrayDrive kDrive{1.2, 12.0};
+
+cv::Point px_of(const FrameLayout& L, std::size_t row, double x, double y) {
+  const cv::Point2d p = L.to_pixel(row, x, y);
+  return {int(std::lround(p.x)), int(std::lround(p.y))};
+}
+
+// Every pixel of row r whose centre lies within radius (cm) of (x, y).
+template <class F>
+void for_pixels_within(const FrameLayout& L, std::size_t r, double x, double y, double radius,
+                       F f) {
+  const double ppc = L.pixels_per_cm;
+  const cv::Point2d c = L.to_pixel(r, x, y);
+  const double rp = radius * ppc;
+  for (int j = int(std::floor(c.y - rp)); j <= int(std::ceil(c.y + rp)); ++j)
+    for (int i = int(std::floor(c.x - rp)); i <= int(std::ceil(c.x + rp)); ++i)
+      if (std::hypot(i - c.x, j - c.y) <= rp) f(cv::Point(i, j));
+}
+
+// A random, non-overlapping mixture with random velocities.
+DiscState random_mixture(double Lx, double Ly, std::size_t n, unsigned seed) {
+  std::mt19937_64 g(seed);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> nv(0, 8);
+  DiscState s;
+  for (std::size_t tries = 0; s.size() < n && tries < 100000; ++tries) {
+    const int sp = u(g) < 0.3 ? 0 : 1;
+    const double D = sp == 0 ? 1.0 : 0.7 * (0.85 + 0.3 * u(g));
+    const double x = u(g) * Lx, y = 0.5 * D + u(g) * (Ly - D);
+    bool free = true;
+    for (std::size_t i = 0; i < s.size() && free; ++i) {
+      double dx = std::abs(s.x[i] - x);
+      dx = std::min(dx, Lx - dx);
+      free = std::hypot(dx, s.y[i] - y) >= 0.5 * (D + s.diameter[i]);
+    }
+    if (free) add_disc(s, sp, D, x, y, nv(g), nv(g));
+  }
+  return s;
+}
+
+std::string run_capture(const std::string& cmd) {
+  std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
+  if (!p) return "";
+  std::string out;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p.get())) out += buf;
+  return out;
+}
+
+// ffprobe's view of the first video stream: key -> value.
+std::map<std::string, std::string> probe(const std::string& path) {
+  const std::string out = run_capture(
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=codec_name,pix_fmt,width,height,nb_read_frames,duration,avg_frame_rate "
+      "-of default=noprint_wrappers=1 '" + path + "' 2>&1");
+  std::map<std::string, std::string> kv;
+  std::istringstream in(out);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto eq = line.find('=');
+    if (eq != std::string::npos) kv[line.substr(0, eq)] = line.substr(eq + 1);
+  }
+  if (kv.empty()) kv["error"] = out.empty() ? "no output (is ffprobe installed?)" : out;
+  return kv;
+}
+
+fs::path temp_path(const std::string& name) {
+  return fs::temp_directory_path() /
+         ("trayseg_render_" + std::to_string(::getpid()) + "_" + name);
+}
+
+TEST(RenderFrame, SpeciesColourAtDiscsAndFloorElsewhere) {
+  DiscState s;
+  add_disc(s, 0, 1.0, 10.0, 5.0, 0, 0);
+  add_disc(s, 1, 0.7, 25.3, 12.6, 0, 0);
+  add_disc(s, 0, 1.1, 33.37, 17.91, 0, 0);
+  const RenderOptions o;
+  const FrameLayout L = frame_layout(40, 20, o);
+  const cv::Mat img = render_frame(s, 40, 20, kDrive, 0.0131, o);
+  ASSERT_EQ(img.size(), L.size);
+  ASSERT_EQ(img.type(), CV_8UC3);
+  EXPECT_EQ(img.cols % 2, 0);
+  EXPECT_EQ(img.rows % 2, 0);
+  ASSERT_EQ(L.rows.size(), 1u);
+  EXPECT_EQ(L.pixels_per_cm, 20);
+
+  // Inside each disc, one rim width plus a pixel away from its edge: exactly its colour.
+  const double inset = (o.outline_px + 1.0) / L.pixels_per_cm;
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const cv::Vec3b want = s.species[i] == 0 ? palette::kBig : palette::kSmall;
+    EXPECT_EQ(img.at<cv::Vec3b>(px_of(L, 0, s.x[i], s.y[i])), want) << "centre of disc " << i;
+    int inside = 0, wrong = 0;
+    for_pixels_within(L, 0, s.x[i], s.y[i], 0.5 * s.diameter[i] - inset, [&](cv::Point p) {
+      ++inside;
+      wrong += img.at<cv::Vec3b>(p) != want;
+    });
+    EXPECT_GT(inside, 50) << i;
+    EXPECT_EQ(wrong, 0) << "disc " << i << ": " << wrong << " of " << inside << " pixels";
+  }
+  // Every floor pixel two pixels or more outside every disc is the floor colour.
+  const cv::Rect f = L.rows[0].floor;
+  EXPECT_EQ(f.width, 800);
+  EXPECT_EQ(f.height, 400);
+  int floor_px = 0, wrong = 0;
+  for (int j = f.y; j < f.y + f.height; ++j)
+    for (int i = f.x; i < f.x + f.width; ++i) {
+      bool near = false;
+      for (std::size_t k = 0; k < s.size(); ++k) {
+        const cv::Point2d c = L.to_pixel(0, s.x[k], s.y[k]);
+        near |= std::hypot(i - c.x, j - c.y) < 0.5 * s.diameter[k] * L.pixels_per_cm + 2;
+      }
+      if (near) continue;
+      ++floor_px;
+      wrong += img.at<cv::Vec3b>(j, i) != palette::kFloor;
+    }
+  EXPECT_GT(floor_px, 300000);
+  EXPECT_EQ(wrong, 0);
+  // The walls just outside y = 0 and y = Ly, and the white margin.
+  EXPECT_EQ(img.at<cv::Vec3b>(f.y - 1, f.x + 5), palette::kWall);
+  EXPECT_EQ(img.at<cv::Vec3b>(f.y + f.height, f.x + 5), palette::kWall);
+  EXPECT_EQ(img.at<cv::Vec3b>(f.y + 200, 2), palette::kBackground);
+  EXPECT_EQ(img.at<cv::Vec3b>(img.rows - 1, img.cols - 1), palette::kBackground);
+}
+
+TEST(RenderFrame, SeamCrossingDiscAppearsAtBothEdges) {
+  const double Lx = 40, Ly = 20;
+  DiscState s;
+  add_disc(s, 0, 1.0, 0.2, 6.0, 0, 0);    // crosses x = 0: its image reaches Lx - 0.3
+  add_disc(s, 1, 0.7, 39.85, 14.0, 0, 0); // crosses x = Lx: reaches 0.2
+  const RenderOptions o;
+  const FrameLayout L = frame_layout(Lx, Ly, o);
+  const cv::Mat img = render_frame(s, Lx, Ly, kDrive, 0, o);
+  EXPECT_EQ(img.at<cv::Vec3b>(px_of(L, 0, 0.1, 6.0)), palette::kBig);
+  EXPECT_EQ(img.at<cv::Vec3b>(px_of(L, 0, Lx - 0.15, 6.0)), palette::kBig);
+  EXPECT_EQ(img.at<cv::Vec3b>(px_of(L, 0, Lx - 0.6, 6.0)), palette::kFloor);
+  EXPECT_EQ(img.at<cv::Vec3b>(px_of(L, 0, Lx - 0.1, 14.0)), palette::kSmall);
+  EXPECT_EQ(img.at<cv::Vec3b>(px_of(L, 0, 0.05, 14.0)), palette::kSmall);
+  EXPECT_EQ(img.at<cv::Vec3b>(px_of(L, 0, 0.4, 14.0)), palette::kFloor);
+  // The first and last floor columns both carry the big disc's colour at its height.
+  const cv::Rect f = L.rows[0].floor;
+  const int j = px_of(L, 0, 0, 6.0).y;
+  EXPECT_EQ(img.at<cv::Vec3b>(j, f.x), palette::kBig);
+  EXPECT_EQ(img.at<cv::Vec3b>(j, f.x + f.width - 1), palette::kBig);
+  // Nothing of them spills into the margins.
+  EXPECT_EQ(img.at<cv::Vec3b>(j, f.x - 1), palette::kBackground);
+  EXPECT_EQ(img.at<cv::Vec3b>(j, f.x + f.width), palette::kBackground);
+
+  // A window reaching across the seam shows the periodic image.
+  RenderOptions w;
+  w.view = ViewMode::Window;
+  w.window_x0 = -5;
+  w.window_width = 10;
+  const FrameLayout LW = frame_layout(Lx, Ly, w);
+  const cv::Mat iw = render_frame(s, Lx, Ly, kDrive, 0, w);
+  EXPECT_EQ(iw.at<cv::Vec3b>(px_of(LW, 0, -0.15, 14.0)), palette::kSmall);  // disc at 39.85
+  EXPECT_EQ(iw.at<cv::Vec3b>(px_of(LW, 0, 0.2, 6.0)), palette::kBig);
+  EXPECT_EQ(iw.at<cv::Vec3b>(px_of(LW, 0, -2.0, 6.0)), palette::kFloor);
+}
+
+// The origin tick of the tray frame sits at x_tray(t) (mod Lx), to a fraction of a pixel.
+TEST(RenderFrame, RulerMovesWithTheTray) {
+  const double Lx = 40, Ly = 20;
+  const RenderOptions o;
+  const FrameLayout L = frame_layout(Lx, Ly, o);
+  const cv::Rect f = L.rows[0].floor;
+  const int strip_mid = f.y - 3 - 6;  // wall 3 px, ruler 12 px above the floor
+  int checked = 0;
+  for (double t : {0.0, 0.011, 0.017, 0.029, 0.0333, 0.047}) {
+    const double xt = kDrive.position(t);
+    if (std::abs(xt) < 0.3) continue;  // too close to the seam to see one tick whole
+    const cv::Mat img = render_frame(DiscState{}, Lx, Ly, kDrive, t, o);
+    double w = 0, wx = 0;
+    for (int i = f.x; i < f.x + f.width; ++i) {
+      const cv::Vec3b p = img.at<cv::Vec3b>(strip_mid, i);
+      const double red = std::max(0, int(p[2]) - int(p[0]));  // vermillion: R - B
+      w += red;
+      wx += red * i;
+    }
+    ASSERT_GT(w, 0) << "no origin tick at t = " << t;
+    const double want = L.to_pixel(0, xt < 0 ? xt + Lx : xt, 0).x;
+    EXPECT_NEAR(wx / w, want, 0.2) << "t = " << t << ", x_tray = " << xt;
+    ++checked;
+  }
+  EXPECT_GE(checked, 4);
+}
+
+TEST(RenderFrame, SpeedColoursFollowViridis) {
+  cv::Mat ramp(1, 256, CV_8UC1), lut;
+  for (int i = 0; i < 256; ++i) ramp.at<std::uint8_t>(0, i) = std::uint8_t(i);
+  cv::applyColorMap(ramp, lut, cv::COLORMAP_VIRIDIS);
+  RenderOptions o;
+  o.color = ColorMode::Speed;
+  o.speed_max = 20;
+  EXPECT_EQ(disc_color(0, 0, 0, kDrive, 0.1, o), lut.at<cv::Vec3b>(0, 0));
+  EXPECT_EQ(disc_color(1, 12, 16, kDrive, 0.1, o), lut.at<cv::Vec3b>(0, 255));  // |v| = 20
+  EXPECT_EQ(disc_color(1, 0, 50, kDrive, 0.1, o), lut.at<cv::Vec3b>(0, 255));
+  EXPECT_EQ(disc_color(0, 6, 8, kDrive, 0.1, o), lut.at<cv::Vec3b>(0, 128));  // |v| = 10
+  // Relative to the tray: a disc moving with the floor is at rest.
+  o.speed_frame = SpeedFrame::Tray;
+  const double t = 0.01;
+  EXPECT_EQ(disc_color(0, kDrive.velocity(t), 0, kDrive, t, o), lut.at<cv::Vec3b>(0, 0));
+  // In a frame: the disc centre carries the mapped colour.
+  DiscState s;
+  add_disc(s, 1, 0.7, 20, 10, kDrive.velocity(t) + 6, 8);
+  const FrameLayout L = frame_layout(40, 20, o);
+  const cv::Mat img = render_frame(s, 40, 20, kDrive, t, o);
+  EXPECT_EQ(img.at<cv::Vec3b>(px_of(L, 0, 20, 10)), lut.at<cv::Vec3b>(0, 128));
+}
+
+TEST(RenderFrame, FoldAndWindowOfAWideTray) {
+  const double Lx = 320, Ly = 20;
+  DiscState s;
+  add_disc(s, 0, 1.0, 100.0, 7.0, 0, 0);
+  add_disc(s, 1, 0.7, 160.0, 12.0, 0, 0);  // on a fold boundary when rows divide 320 at 160
+
+  RenderOptions fold;
+  fold.view = ViewMode::Fold;
+  fold.fold_rows = 4;
+  fold.max_frame_width = 0;
+  const FrameLayout L = frame_layout(Lx, Ly, fold);
+  ASSERT_EQ(L.rows.size(), 4u);
+  EXPECT_EQ(L.pixels_per_cm, 20);
+  EXPECT_EQ(L.size.width % 2, 0);
+  EXPECT_EQ(L.size.height % 2, 0);
+  for (std::size_t r = 0; r < 4; ++r) {
+    EXPECT_EQ(L.rows[r].x0, 80.0 * double(r));
+    EXPECT_EQ(L.rows[r].x1, 80.0 * double(r + 1));
+    EXPECT_EQ(L.rows[r].floor.width, 1600);
+    if (r) {
+      EXPECT_GT(L.rows[r].floor.y, L.rows[r - 1].floor.y + L.rows[r - 1].floor.height);
+    }
+  }
+  const cv::Mat img = render_frame(s, Lx, Ly, kDrive, 0, fold);
+  EXPECT_EQ(img.at<cv::Vec3b>(px_of(L, 1, 100.0, 7.0)), palette::kBig);
+  EXPECT_EQ(img.at<cv::Vec3b>(px_of(L, 1, 159.9, 12.0)), palette::kSmall);  // end of row 1
+  EXPECT_EQ(img.at<cv::Vec3b>(px_of(L, 2, 160.1, 12.0)), palette::kSmall);  // start of row 2
+  EXPECT_EQ(img.at<cv::Vec3b>(px_of(L, 0, 60.0, 7.0)), palette::kFloor);
+
+  // Automatic rows: the frame closest to 16:9, within the width limit.
+  RenderOptions autofold;
+  autofold.view = ViewMode::Fold;
+  const FrameLayout A = frame_layout(Lx, Ly, autofold);
+  EXPECT_GE(A.rows.size(), 2u);
+  EXPECT_LE(A.size.width, autofold.max_frame_width);
+  const double aspect = double(A.size.width) / A.size.height;
+  EXPECT_GT(aspect, 1.2);
+  EXPECT_LT(aspect, 2.6);
+
+  // The full length is narrowed to the width limit; a window of Lx/4 is not.
+  const FrameLayout F = frame_layout(Lx, Ly, RenderOptions{});
+  EXPECT_LE(F.size.width, 1920);
+  EXPECT_LT(F.pixels_per_cm, 20);
+  EXPECT_EQ(F.size.width % 2, 0);
+  RenderOptions win;
+  win.view = ViewMode::Window;
+  win.window_x0 = 90;
+  const FrameLayout W = frame_layout(Lx, Ly, win);
+  EXPECT_EQ(W.rows[0].x1 - W.rows[0].x0, 80.0);
+  EXPECT_EQ(W.pixels_per_cm, 20);
+  const cv::Mat iw = render_frame(s, Lx, Ly, kDrive, 0, win);
+  EXPECT_EQ(iw.at<cv::Vec3b>(px_of(W, 0, 100.0, 7.0)), palette::kBig);
+  EXPECT_EQ(iw.size(), W.size);
+}
+
+TEST(RenderFrame, RefusesBadInput) {
+  RenderOptions o;
+  o.pixels_per_cm = 0;
+  EXPECT_THROW(frame_layout(40, 20, o), std::invalid_argument);
+  EXPECT_THROW(frame_layout(0, 20, RenderOptions{}), std::invalid_argument);
+  RenderOptions huge;
+  huge.pixels_per_cm = 100;
+  huge.max_frame_width = 0;
+  huge.view = ViewMode::Fold;
+  huge.fold_rows = 40;
+  EXPECT_THROW(frame_layout(320, 20, huge), std::invalid_argument);
+  DiscState bad;
+  add_disc(bad, 0, 1, 1, 1, 0, 0);
+  bad.species.clear();
+  EXPECT_THROW(render_frame(bad, 40, 20, kDrive, 0, RenderOptions{}), std::invalid_argument);
+}
+
+// A state written to a dump and read back renders to the same bits.
+TEST(RenderFrame, FrameFromDumpEqualsFrameFromMemory) {
+  Model m;
+  m.drive = kDrive;
+  const DiscState live = random_mixture(m.Lx, m.Ly, 400, 7);
+  ASSERT_GT(live.size(), 300u);
+  const std::uint64_t step = 12345;
+  const double t = double(step) * m.dt;
+  const fs::path p = temp_path("roundtrip.lammpstrj");
+  {
+    std::ofstream out(p);
+    write_dump_frame(out, t, step, m.Lx, m.Ly, live);
+  }
+  const std::vector<DumpFrame> frames = read_dump(p.string());
+  fs::remove(p);
+  ASSERT_EQ(frames.size(), 1u);
+  for (ColorMode c : {ColorMode::Species, ColorMode::Speed}) {
+    RenderOptions o;
+    o.color = c;
+    o.overlay_text = settings_text("reference", m, live);
+    const cv::Mat a = render_frame(live, m, t, o);
+    const DumpFrame& f = frames[0];
+    const cv::Mat b = render_frame(f.discs, f.Lx, f.Ly, m.drive, f.time, o);
+    ASSERT_EQ(a.size(), b.size());
+    EXPECT_EQ(cv::norm(a, b, cv::NORM_INF), 0.0) << "colour mode " << int(c);
+    // And the frame is not trivially empty: both species are on it.
+    int big = 0, small = 0;
+    for (auto it = a.begin<cv::Vec3b>(); it != a.end<cv::Vec3b>(); ++it) {
+      big += *it == palette::kBig;
+      small += *it == palette::kSmall;
+    }
+    if (c == ColorMode::Species) {
+      EXPECT_GT(big, 10000);
+      EXPECT_GT(small, 10000);
+    }
+  }
+}
+
+TEST(RenderVideo, FfprobeReportsH264FramesAndDuration) {
+  const fs::path p = temp_path("h264.mp4");
+  fs::remove(p);
+  RenderOptions o;
+  const FrameLayout L = frame_layout(40, 20, o);
+  VideoSink sink;
+  const std::string codec = sink.open(p.string(), 24, L.size);
+  EXPECT_EQ(codec, "avc1");
+  EXPECT_EQ(sink.codec(), codec);
+  DiscState s;
+  add_disc(s, 0, 1.0, 5, 10, 0, 0);
+  add_disc(s, 1, 0.7, 30, 4, 0, 0);
+  for (int k = 0; k < 24; ++k) {
+    s.x[0] = 5 + 0.7 * k;
+    sink.add(render_frame(s, 40, 20, kDrive, k / 24.0, o));
+  }
+  EXPECT_EQ(sink.frame_count(), 24u);
+  sink.close();
+  sink.close();
+  auto kv = probe(p.string());
+  EXPECT_EQ(kv["codec_name"], "h264") << kv["error"];
+  EXPECT_EQ(kv["pix_fmt"], "yuv420p");
+  EXPECT_EQ(kv["nb_read_frames"], "24");
+  EXPECT_EQ(kv["width"], std::to_string(L.size.width));
+  EXPECT_EQ(kv["height"], std::to_string(L.size.height));
+  EXPECT_EQ(kv["avg_frame_rate"], "24/1");
+  ASSERT_FALSE(kv["duration"].empty());
+  EXPECT_NEAR(std::stod(kv["duration"]), 1.0, 1e-3);
+  fs::remove(p);
+}
+
+TEST(RenderVideo, FallsBackToMp4vWhenACodecDoesNotOpen) {
+  const fs::path p = temp_path("mp4v.mp4");
+  fs::remove(p);
+  VideoSink sink;
+  // "none" names no encoder: the sink moves on to the next fourcc.
+  const std::string codec = sink.open(p.string(), 10, cv::Size(320, 240), {"none", "mp4v"});
+  EXPECT_EQ(codec, "mp4v");
+  for (int k = 0; k < 10; ++k) sink.add(cv::Mat(240, 320, CV_8UC3, cv::Scalar(20 * k, 100, 50)));
+  sink.close();
+  auto kv = probe(p.string());
+  EXPECT_EQ(kv["codec_name"], "mpeg4") << kv["error"];
+  EXPECT_EQ(kv["nb_read_frames"], "10");
+  fs::remove(p);
+}
+
+TEST(RenderVideo, RefusesOddSizesAndMismatchedFrames) {
+  const fs::path p = temp_path("bad.mp4");
+  VideoSink sink;
+  EXPECT_THROW(sink.open(p.string(), 24, cv::Size(321, 240)), std::invalid_argument);
+  EXPECT_THROW(sink.open(p.string(), 0, cv::Size(320, 240)), std::invalid_argument);
+  EXPECT_THROW(sink.add(cv::Mat(240, 320, CV_8UC3)), std::logic_error);
+  EXPECT_THROW(sink.open((temp_path("no_such_dir") / "x.mp4").string(), 24, cv::Size(320, 240),
+                         {"avc1"}),
+               std::runtime_error);
+  ASSERT_EQ(sink.open(p.string(), 24, cv::Size(320, 240)), "avc1");
+  EXPECT_THROW(sink.add(cv::Mat(240, 322, CV_8UC3)), std::invalid_argument);
+  EXPECT_THROW(sink.add(cv::Mat(240, 320, CV_8UC1)), std::invalid_argument);
+  sink.close();
+  fs::remove(p);
+}
+
+// A run folder to video.mp4; its PNG snapshot equals the frame rendered live.
+TEST(RenderRunFolder, VideoFromDumpAndSnapshotEqualToLiveFrame) {
+  const fs::path dir = temp_path("run");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const Scenario sc = parse_scenario(
+      "[run]\nduration = 1.0\n[species.big]\ncount = 60\n[species.small]\ncount = 150\n",
+      "render.toml", {});
+  std::ofstream(dir / "scenario.toml") << sc.to_toml();
+  const Model m = sc.model();
+  DiscState live = random_mixture(m.Lx, m.Ly, 210, 3);
+  const int nframes = 7;
+  {
+    std::ofstream dump(dir / "dump.lammpstrj");
+    for (int k = 0; k < nframes; ++k) {
+      if (k) for (std::size_t i = 0; i < live.size(); ++i) live.x[i] = std::fmod(live.x[i] + 0.37, m.Lx);
+      const std::uint64_t step = std::uint64_t(k) * 1000;
+      write_dump_frame(dump, double(step) * m.dt, step, m.Lx, m.Ly, live);
+    }
+  }
+  RunRenderOptions ro;
+  ro.fps = 7;
+  const RunRenderResult r = render_run_folder(dir.string(), ro);
+  EXPECT_EQ(r.frames, std::size_t(nframes));
+  EXPECT_EQ(r.codec, "avc1");
+  EXPECT_EQ(r.video_path, (dir / "video.mp4").string());
+  auto kv = probe(r.video_path);
+  EXPECT_EQ(kv["codec_name"], "h264") << kv["error"];
+  EXPECT_EQ(kv["nb_read_frames"], std::to_string(nframes));
+  EXPECT_NEAR(std::stod(kv["duration"].empty() ? "0" : kv["duration"]), 1.0, 1e-3);
+
+  const cv::Mat png = cv::imread(r.snapshot_path, cv::IMREAD_COLOR);
+  ASSERT_FALSE(png.empty()) << r.snapshot_path;
+  RenderOptions o = ro.frame;
+  o.overlay_text = settings_text(sc.backend, m, live);
+  EXPECT_NE(o.overlay_text.find("reference | tray 40 x 20 cm | A 1.2 cm, f 12 Hz"),
+            std::string::npos) << o.overlay_text;
+  const cv::Mat want = render_frame(live, m, double(nframes - 1) * 1000 * m.dt, o);
+  ASSERT_EQ(png.size(), want.size());
+  EXPECT_EQ(cv::norm(png, want, cv::NORM_INF), 0.0);
+
+  // Every other frame, no snapshot.
+  ro.stride = 2;
+  ro.snapshot.clear();
+  ro.video = "every_other.mp4";
+  const RunRenderResult r2 = render_run_folder(dir.string(), ro);
+  EXPECT_EQ(r2.frames, 4u);
+  EXPECT_EQ(probe(r2.video_path)["nb_read_frames"], "4");
+  fs::remove_all(dir);
+  EXPECT_THROW(render_run_folder(dir.string(), ro), std::runtime_error);
+}
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+// 993 discs (the stripes scenario) on 40 x 20 cm at the default size. The
+// budget is checked on the CPU time of one band (one thread), which other
+// processes on the machine do not change; the wall time on all of OpenCV's
+// threads is printed.
+TEST(RenderPerf, StripesFrameTakesAFewMilliseconds) {
+  const Scenario sc =
+      load_scenario(std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml", {});
+  DiscState s = build_initial_state(sc);
+  ASSERT_EQ(s.size(), 993u);
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    s.vx[i] = 12 * std::sin(0.37 * double(i));
+    s.vy[i] = 9 * std::cos(1.3 * double(i));
+  }
+  const Model m = sc.model();
+  for (ColorMode c : {ColorMode::Species, ColorMode::Speed}) {
+    for (double rim : {1.0, 0.0}) {
+      RenderOptions o;
+      o.color = c;
+      o.outline_px = rim;
+      o.overlay_text = settings_text("reference", m, s);
+      cv::Mat img;
+      const int n = 60;
+      o.threads = 1;
+      render_frame_into(img, s, m.Lx, m.Ly, m.drive, 0, o);  // warm-up
+      const double c0 = thread_cpu_seconds();
+      for (int k = 0; k < n; ++k) render_frame_into(img, s, m.Lx, m.Ly, m.drive, k * 0.01, o);
+      const double cpu_ms = 1e3 * (thread_cpu_seconds() - c0) / n;
+      o.threads = 0;
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int k = 0; k < n; ++k) render_frame_into(img, s, m.Lx, m.Ly, m.drive, k * 0.01, o);
+      const double wall_ms =
+          1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n;
+      const std::string what = std::string(c == ColorMode::Species ? "species" : "speed") +
+                               (rim > 0 ? ", 1 px rim" : ", no rim");
+      std::printf("[ render ] %zu discs, %d x %d px, %s: %.2f ms CPU/frame on 1 thread, "
+                  "%.2f ms wall/frame on %d threads\n",
+                  s.size(), img.cols, img.rows, what.c_str(), cpu_ms, wall_ms,
+                  cv::getNumThreads());
+      EXPECT_EQ(img.size(), frame_layout(m.Lx, m.Ly, o).size);
+      EXPECT_LT(cpu_ms, 20.0) << what;  // aim "a few ms"; 20 leaves room for slower CPUs
+    }
+  }
+}
+
+}  // namespace
+}  // namespace trayseg::test
+
+namespace trayseg::test {
+namespace {
+
+// Discs drawn in parallel column bands: the same bits for every band count.
+TEST(RenderFrame, SameFrameForAnyThreadCount) {
+  const DiscState s = random_mixture(40, 20, 900, 11);
+  ASSERT_GT(s.size(), 600u);
+  RenderOptions o;
+  o.threads = 1;
+  const cv::Mat one = render_frame(s, 40, 20, kDrive, 0.021, o);
+  for (int threads : {2, 3, 7, 32}) {
+    o.threads = threads;
+    const cv::Mat many = render_frame(s, 40, 20, kDrive, 0.021, o);
+    EXPECT_EQ(cv::norm(one, many, cv::NORM_INF), 0.0) << threads << " bands";
+  }
+  o.threads = 0;
+  EXPECT_EQ(cv::norm(one, render_frame(s, 40, 20, kDrive, 0.021, o), cv::NORM_INF), 0.0);
+}
+
+}  // namespace
+}  // namespace trayseg::test
+
+namespace trayseg::test {
+namespace {
+
+// Anti-aliased coverage of a lone disc, in px^2: sum over pixels of the
+// fraction of the way from the floor colour to the disc colour (red channel).
+double coverage(const cv::Mat& img, const cv::Rect& box) {
+  const double floor = palette::kFloor[2], fill = palette::kBig[2];
+  double a = 0;
+  for (int j = box.y; j < box.y + box.height; ++j)
+    for (int i = box.x; i < box.x + box.width; ++i)
+      a += (floor - img.at<cv::Vec3b>(j, i)[2]) / (floor - fill);
+  return a;
+}
+
+// Discs come out with their radius, to a tenth of a pixel, at every scale
+// and sub-pixel position. The radius seen is sqrt(anti-aliased area / pi).
+// (cv::circle asked for the radius itself draws discs 0.5 px too wide, 15% too
+// much area at 7 px, and a diamond below 2.5 px.)
+TEST(RenderFrame, DiscRadiusAtAnyScale) {
+  for (double ppc : {3.0, 3.7, 4.8, 5.94, 8.0, 14.0, 19.0, 20.0, 29.0, 33.0, 50.0}) {
+    RenderOptions o;
+    o.pixels_per_cm = ppc;
+    o.max_frame_width = 0;
+    o.outline_px = 0;
+    o.overlay = false;
+    o.ruler = false;
+    const FrameLayout L = frame_layout(40, 20, o);
+    ASSERT_EQ(L.pixels_per_cm, ppc);
+    for (double dx : {0.0, 0.13, 0.5, 0.71, 0.9}) {
+      DiscState s;
+      const double x = 10 + dx / ppc, y = 10 + 0.37 / ppc;
+      add_disc(s, 0, 1.0, x, y, 0, 0);
+      const cv::Mat img = render_frame(s, 40, 20, kDrive, 0, o);
+      const cv::Point c = px_of(L, 0, x, y);
+      const int h = int(std::ceil(0.5 * ppc)) + 3;
+      const double area = coverage(img, cv::Rect(c.x - h, c.y - h, 2 * h + 1, 2 * h + 1));
+      EXPECT_NEAR(std::sqrt(area / kPi), 0.5 * ppc, 0.1)
+          << "radius " << 0.5 * ppc << " px, offset " << dx << " px";
+    }
+  }
+}
+
+}  // namespace
+}  // namespace trayseg::test

@@ -103,7 +103,7 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{kBase, {"init.kind=grid"}, {"init.kind", "\"mixed\", \"layers\", \"file\""}},
         Bad{kBase, {"run.dtt=1"}, {"--set run.dtt=1", "unknown key", "run.dt"}},
         Bad{kBase, {"species.big.area_fraction=0.6"}, {"total area fraction", "0.88"}},
-        Bad{kBase, {"init.kind=layers"}, {"layers", "0.68", "0.88"}},
+        Bad{kBase, {"init.kind=layers", "species.small.area_fraction=0.46"}, {"layers", "0.92", "0.88"}},
         Bad{kBase, {"run.dt=1e-3"}, {"run.dt", "stability limit", "small-small"}},
         Bad{kBase, {"init.kind=file"}, {"not allowed", "init.kind"}},
         Bad{"[init]\nkind = \"file\"\nfile = \"/no/such/dump\"\n", {}, {"init.file", "no such file"}},

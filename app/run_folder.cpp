@@ -1,0 +1,111 @@
+#include "run_folder.hpp"
+
+#include "dump.hpp"
+#include "video.hpp"
+
+#include <nlohmann/json.hpp>
+#include <toml++/toml.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+
+namespace trayseg {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunInfo {
+  TrayDrive drive;
+  double dt = 0, Gamma = 0;
+  std::string backend;
+};
+
+RunInfo read_run_info(const fs::path& dir) {
+  const fs::path sc = dir / "scenario.toml";
+  if (!fs::is_regular_file(sc))
+    throw std::runtime_error(sc.string() + ": no such file (a run folder holds scenario.toml)");
+  toml::table t;
+  try {
+    t = toml::parse_file(sc.string());
+  } catch (const toml::parse_error& e) {
+    throw std::runtime_error(sc.string() + ":" + std::to_string(e.source().begin.line) + ": " +
+                             std::string(e.description()));
+  }
+  auto real = [&](const char* key) {
+    const auto v = t.at_path(key).value<double>();
+    if (!v || !std::isfinite(*v))
+      throw std::runtime_error(sc.string() + ": key '" + key + "' is missing or not a number");
+    return *v;
+  };
+  RunInfo info;
+  info.drive.amplitude = real("tray.amplitude");
+  info.drive.frequency = real("tray.frequency");
+  info.dt = real("run.dt");
+  info.Gamma = real("noise.Gamma");
+  info.backend = t.at_path("run.backend").value_or(std::string("?"));
+  const fs::path sum = dir / "summary.json";
+  if (fs::is_regular_file(sum)) {
+    try {
+      std::ifstream in(sum);
+      const auto j = nlohmann::json::parse(in);
+      if (j.contains("backend") && j["backend"].is_string()) info.backend = j["backend"];
+    } catch (const nlohmann::json::exception& e) {
+      throw std::runtime_error(sum.string() + ": " + e.what());
+    }
+  }
+  return info;
+}
+
+}  // namespace
+
+RunRenderResult render_run_folder(const std::string& dir_name, const RunRenderOptions& o) {
+  using clock = std::chrono::steady_clock;
+  const fs::path dir(dir_name);
+  if (o.stride < 1) throw std::invalid_argument("render: stride must be >= 1");
+  const RunInfo info = read_run_info(dir);
+  const fs::path dump = dir / "dump.lammpstrj";
+  if (!fs::is_regular_file(dump))
+    throw std::runtime_error(dump.string() + ": no such file (a run folder holds dump.lammpstrj)");
+  const std::vector<DumpFrame> frames = read_dump(dump.string());
+  if (frames.empty()) throw std::runtime_error(dump.string() + ": no frames");
+
+  RunRenderResult res;
+  const double Lx = frames[0].Lx, Ly = frames[0].Ly;
+  const FrameLayout layout = frame_layout(Lx, Ly, o.frame);
+  res.size = layout.size;
+  VideoSink sink;
+  if (!o.video.empty()) {
+    res.video_path = (dir / o.video).string();
+    res.codec = sink.open(res.video_path, o.fps, layout.size);
+  }
+  RenderOptions fo = o.frame;
+  cv::Mat img;
+  double render_seconds = 0;
+  for (std::size_t i = 0; i < frames.size(); i += o.stride) {
+    const DumpFrame& f = frames[i];
+    if (f.Lx != Lx || f.Ly != Ly)
+      throw std::runtime_error(dump.string() + ": frame " + std::to_string(i) +
+                               " has another box than frame 0; one video needs one tray");
+    const double t = std::isnan(f.time) ? double(f.step) * info.dt : f.time;
+    if (o.frame.overlay_text.empty())
+      fo.overlay_text = settings_text(info.backend, Lx, Ly, info.drive, info.Gamma, f.discs);
+    const auto c0 = clock::now();
+    render_frame_into(img, f.discs, Lx, Ly, info.drive, t, fo);
+    render_seconds += std::chrono::duration<double>(clock::now() - c0).count();
+    if (sink.is_open()) sink.add(img);
+    ++res.frames;
+  }
+  sink.close();
+  if (!o.snapshot.empty()) {
+    res.snapshot_path = (dir / o.snapshot).string();
+    write_png(res.snapshot_path, img);
+  }
+  res.ms_per_frame = 1e3 * render_seconds / double(res.frames);
+  return res;
+}
+
+}  // namespace trayseg

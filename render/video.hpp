@@ -1,0 +1,52 @@
+// mp4 output through cv::VideoWriter (FFmpeg backend).
+#pragma once
+
+#include <opencv2/core.hpp>
+#include <opencv2/videoio.hpp>
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace trayseg {
+
+// Codecs tried in order by VideoSink::open: H.264 ('avc1', yuv420p: plays in
+// browsers), then MPEG-4 part 2 ('mp4v') when no H.264 encoder opens.
+inline const std::vector<std::string> kDefaultFourccs = {"avc1", "mp4v"};
+
+class VideoSink {
+ public:
+  VideoSink() = default;
+  VideoSink(const VideoSink&) = delete;
+  VideoSink& operator=(const VideoSink&) = delete;
+  ~VideoSink();
+
+  // Opens `path` for frames of `size` (px; width and height even and > 0) at
+  // `fps` frames per second. Tries each fourcc in turn and returns the one that
+  // opened ("avc1" or "mp4v"); throws std::runtime_error naming the path and the
+  // codecs tried when none opens, std::invalid_argument on a bad size or fps.
+  // An open sink is closed first.
+  std::string open(const std::string& path, double fps, cv::Size size,
+                   const std::vector<std::string>& fourccs = kDefaultFourccs);
+  // One frame: CV_8UC3 BGR of exactly the size given to open(); throws
+  // std::invalid_argument otherwise, std::logic_error when not open.
+  void add(const cv::Mat& frame);
+  // Finishes the file (also done by the destructor). Safe to call twice.
+  void close();
+
+  bool is_open() const { return writer_.isOpened(); }
+  const std::string& codec() const { return codec_; }  // "" before open()
+  const std::string& path() const { return path_; }
+  std::size_t frame_count() const { return frames_; }
+  cv::Size size() const { return size_; }
+  double fps() const { return fps_; }
+
+ private:
+  cv::VideoWriter writer_;
+  std::string codec_, path_;
+  cv::Size size_;
+  double fps_ = 0;
+  std::size_t frames_ = 0;
+};
+
+}  // namespace trayseg
