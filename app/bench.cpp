@@ -27,7 +27,7 @@ int bench_command(const BenchOptions& o) {
   DiscState warm;
   {
     auto b = make_backend(s, init, 1);
-    b->advance(std::uint64_t(0.2 / s.dt));
+    b->advance(std::uint64_t(0.2 / s.backend_dt()));
     b->read_state(warm);
   }
   // Calibrate the number of steps from a short single-thread run.
@@ -40,7 +40,7 @@ int bench_command(const BenchOptions& o) {
     steps = std::max<std::uint64_t>(2000, std::uint64_t(2000 * o.seconds / w));
   }
   std::printf("bench: %s, backend %s, %zu discs, dt = %g s, %llu steps per measurement\n",
-              s.source.c_str(), s.backend.c_str(), init.size(), s.dt,
+              s.source.c_str(), s.backend.c_str(), init.size(), s.backend_dt(),
               static_cast<unsigned long long>(steps));
   std::map<int, double> best;
   std::map<int, std::uint64_t> hash;
@@ -56,7 +56,7 @@ int bench_command(const BenchOptions& o) {
       const double rate = double(steps) * n / w;
       best[t] = std::max(best[t], rate);
       std::printf("  round %d  threads %d  %.3g particle-steps/s  %.2f s wall per simulated s  hash %016llx\n",
-                  r + 1, t, rate, w / (double(steps) * s.dt),
+                  r + 1, t, rate, w / (double(steps) * s.backend_dt()),
                   static_cast<unsigned long long>(hash[t]));
     }
   }

@@ -3,6 +3,7 @@
 #include "dump.hpp"
 #include "initial_state.hpp"
 #include "observables.hpp"
+#include "box2d_backend.hpp"
 #include "progress.hpp"
 #include "video.hpp"
 
@@ -33,8 +34,24 @@ std::unique_ptr<Backend> make_backend(const Scenario& s, const DiscState& init, 
   opt.threads = threads;
   opt.skin = s.skin;
   if (s.backend == "reference") return make_reference_backend(s.model(), init, opt);
-  throw ScenarioError(s.source + ": key 'run.backend' = \"" + s.backend +
-                      "\": this build has no such backend yet; use \"reference\"");
+  if (s.backend == "box2d") {
+    Box2DOptions b;
+    b.velocity_iterations = int(s.box2d_velocity_iterations);
+    b.position_iterations = int(s.box2d_position_iterations);
+    b.substeps = int(s.box2d_substeps);
+    b.warm_starting = s.box2d_warm_starting;
+    b.continuous = s.box2d_continuous;
+    b.double_positions = s.box2d_double_positions;
+    b.wrap_hysteresis = s.box2d_wrap_hysteresis;
+    b.ghost_margin = s.box2d_ghost_margin;
+    b.wall_thickness = s.box2d_wall_thickness;
+    try {
+      return make_box2d_backend(s.model(), init, b);
+    } catch (const std::invalid_argument& e) {
+      throw ScenarioError(s.source + ": [box2d]: " + e.what());
+    }
+  }
+  throw ScenarioError(s.source + ": key 'run.backend' = \"" + s.backend + "\": no such backend");
 }
 
 int resolve_threads(int requested) {
@@ -138,16 +155,17 @@ int run_command(const RunOptions& o) {
   SeriesWriter series(out / "series.csv");
 
   const Model& m = backend->model();
-  const std::uint64_t total = std::uint64_t(std::llround(s.duration / s.dt));
-  const std::uint64_t dump_every = std::max<std::uint64_t>(1, std::llround(s.dump_interval / s.dt));
+  const double dt = m.dt;  // run.dt, or box2d.dt for the Box2D backend (s)
+  const std::uint64_t total = std::uint64_t(std::llround(s.duration / dt));
+  const std::uint64_t dump_every = std::max<std::uint64_t>(1, std::llround(s.dump_interval / dt));
   const std::uint64_t series_every =
-      std::max<std::uint64_t>(1, std::llround(s.series_interval / s.dt));
+      std::max<std::uint64_t>(1, std::llround(s.series_interval / dt));
   const std::size_t n = init.size();
 
   const std::uint64_t frame_every =
-      std::max<std::uint64_t>(1, std::llround(s.video_frame_interval() / s.dt));
+      std::max<std::uint64_t>(1, std::llround(s.video_frame_interval() / dt));
   std::vector<std::uint64_t> snapshot_steps;
-  for (double t : s.video_snapshots) snapshot_steps.push_back(std::uint64_t(std::llround(t / s.dt)));
+  for (double t : s.video_snapshots) snapshot_steps.push_back(std::uint64_t(std::llround(t / dt)));
   std::sort(snapshot_steps.begin(), snapshot_steps.end());
 
   DiscState state;
@@ -160,7 +178,7 @@ int run_command(const RunOptions& o) {
     const auto r0 = clock::now();
     const cv::Mat frame = render_frame(state, m, backend->time(), ropt);
     if (to_video) video.add(frame);
-    if (snapshot) write_png((out / snapshot_name(double(backend->step_count()) * s.dt)).string(), frame);
+    if (snapshot) write_png((out / snapshot_name(double(backend->step_count()) * dt)).string(), frame);
     render_seconds += std::chrono::duration<double>(clock::now() - r0).count();
   };
   if (o.video) {
@@ -233,7 +251,7 @@ int run_command(const RunOptions& o) {
   j["status"] = status == kExitOk ? "completed" : "failed";
   if (!failure.empty()) j["failure"] = failure;
   j["steps"] = step;
-  j["dt"] = s.dt;
+  j["dt"] = dt;
   j["simulated_time"] = backend->time();
   j["wall_time"] = wall;
   j["init_wall_time"] = init_seconds;

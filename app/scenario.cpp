@@ -23,9 +23,10 @@ using OptIntRef = std::optional<std::int64_t>& (*)(Scenario&);
 using SeedRef = std::uint64_t& (*)(Scenario&);
 using StrRef = std::string& (*)(Scenario&);
 using RealListRef = std::vector<double>& (*)(Scenario&);
-using Ref = std::variant<RealRef, OptRealRef, IntRef, OptIntRef, SeedRef, StrRef, RealListRef>;
+using BoolRef = bool& (*)(Scenario&);
+using Ref = std::variant<RealRef, OptRealRef, IntRef, OptIntRef, SeedRef, StrRef, RealListRef, BoolRef>;
 
-enum class Bound { Any, Positive, NonNegative, Fraction01, OpenFraction, Restitution };
+enum class Bound { Any, Positive, NonNegative, Fraction01, OpenFraction, Restitution, AtLeastOne };
 
 struct Key {
   const char* path;
@@ -87,6 +88,27 @@ const std::vector<Key>& schema() {
        "frame of that dump, 0-based; -1 = the last"},
       {"reference.skin", RealRef(REF(skin)), Bound::Positive,
        "neighbour-list skin of the reference backend (cm)"},
+      {"box2d.dt", RealRef(REF(box2d_dt)), Bound::NonNegative,
+       "time step of the Box2D backend (s); 0 = from the total area fraction: 1e-3 up to 0.70, "
+       "2e-4 up to 0.82, 1e-4 above (Box2D needs v dt well below the gaps)"},
+      {"box2d.velocity_iterations", IntRef(REF(box2d_velocity_iterations)), Bound::AtLeastOne,
+       "contact-solver velocity iterations per Step (1)"},
+      {"box2d.position_iterations", IntRef(REF(box2d_position_iterations)), Bound::NonNegative,
+       "overlap-correction iterations per Step, positions only (1)"},
+      {"box2d.substeps", IntRef(REF(box2d_substeps)), Bound::AtLeastOne,
+       "b2World::Step calls per time step; drag and noise once per step (1)"},
+      {"box2d.warm_starting", BoolRef(REF(box2d_warm_starting)), Bound::Any,
+       "Box2D warm starting; off: with e = 0.8 it blew up dense states"},
+      {"box2d.continuous", BoolRef(REF(box2d_continuous)), Bound::Any,
+       "time-of-impact collision; off: the walls are thick and speeds are capped at 2 cm per Step"},
+      {"box2d.double_positions", BoolRef(REF(box2d_double_positions)), Bound::Any,
+       "keep positions in double beside Box2D's floats (slow drifts far from x = Lx/2 survive)"},
+      {"box2d.wrap_hysteresis", RealRef(REF(box2d_wrap_hysteresis)), Bound::NonNegative,
+       "distance past the seam before a disc is wrapped (cm)"},
+      {"box2d.ghost_margin", RealRef(REF(box2d_ghost_margin)), Bound::Positive,
+       "extra width of the seam's ghost strip, must exceed v_max dt (cm)"},
+      {"box2d.wall_thickness", RealRef(REF(box2d_wall_thickness)), Bound::Positive,
+       "thickness of the wall boxes (cm)"},
       {"video.fps", RealRef(REF(video_fps)), Bound::Positive, "frames per second of video.mp4 (1/s)"},
       {"video.speedup", RealRef(REF(video_speedup)), Bound::Positive,
        "simulated seconds per second of video (1)"},
@@ -179,6 +201,9 @@ void check_bound(const Context& c, const Key& k, double v, const std::string& te
     case Bound::OpenFraction:
       if (!(v > 0 && v < 1)) fail(c, k.path, text, "must be in (0, 1)" + unit);
       break;
+    case Bound::AtLeastOne:
+      if (!(v >= 1)) fail(c, k.path, text, "must be >= 1" + unit);
+      break;
     case Bound::Restitution:
       if (!(v > 0 && v <= 1)) fail(c, k.path, text, "must be in (0, 1]" + unit);
       break;
@@ -204,6 +229,9 @@ void assign(Scenario& s, const Key& k, const toml::node& n, const Context& c) {
           check_bound(c, k, double(v), text);
           if constexpr (std::is_same_v<R, SeedRef>) ref(s) = std::uint64_t(v);
           else ref(s) = v;
+        } else if constexpr (std::is_same_v<R, BoolRef>) {
+          if (!n.is_boolean()) fail(c, k.path, text, std::string("must be true or false (") + k.doc + ")");
+          ref(s) = *n.value<bool>();
         } else if constexpr (std::is_same_v<R, RealListRef>) {
           const toml::array* a = n.as_array();
           if (!a) fail(c, k.path, text, std::string("must be an array of numbers (") + k.doc + ")");
@@ -302,16 +330,18 @@ void check_consistency(const Scenario& s, std::vector<std::string>* warnings, bo
   if (s.init_frame < -1)
     throw ScenarioError(w + ": key 'init.frame' = " + std::to_string(s.init_frame) +
                         ": must be >= 0, or -1 for the last frame");
+  const double step = s.backend_dt();
+  const std::string step_key = s.backend == "box2d" ? "the Box2D time step" : "run.dt";
   for (auto [key, v] : {std::pair{"run.duration", s.duration},
                         std::pair{"run.dump_interval", s.dump_interval},
                         std::pair{"run.series_interval", s.series_interval}})
-    if (v < s.dt)
-      throw ScenarioError(w + ": key '" + key + "' = " + format_real(v) +
-                          ": must be at least run.dt = " + format_real(s.dt) + " s");
-  if (s.video_frame_interval() < s.dt)
+    if (v < step)
+      throw ScenarioError(w + ": key '" + key + "' = " + format_real(v) + ": must be at least " +
+                          step_key + " = " + format_real(step) + " s");
+  if (s.video_frame_interval() < step)
     throw ScenarioError(w + ": keys 'video.speedup' / 'video.fps': a frame every " +
-                        format_real(s.video_frame_interval()) + " s of simulated time is less than "
-                        "run.dt = " + format_real(s.dt) + " s");
+                        format_real(s.video_frame_interval()) + " s of simulated time is less than " +
+                        step_key + " = " + format_real(step) + " s");
   for (double t : s.video_snapshots)
     if (t > s.duration && warnings)
       warnings->push_back("video.snapshots: " + format_real(t) + " s is after the end of the run (" +
@@ -402,6 +432,22 @@ void apply_override(toml::table& t, const std::string& item) {
 
 }  // namespace
 
+double Scenario::backend_dt() const {
+  if (backend != "box2d") return dt;
+  if (box2d_dt > 0) return box2d_dt;
+  // Box2D finds a contact one Step late, with overlap up to v_n dt: keep v dt
+  // well below the typical gap (box2d-notes.md: 1e-3 s is fine up to 0.70).
+  double phi = 0;
+  for (const SpeciesSpec* sp : {&big, &small}) {
+    if (sp->area_fraction) phi += *sp->area_fraction;
+    else if (sp->count)
+      phi += double(*sp->count) * 3.14159265358979323846 *
+             (sp->diameter * sp->diameter + sp->diameter_sd * sp->diameter_sd) / (4 * Lx * Ly);
+  }
+  if (init_kind == "file") phi = 0.82;  // unknown until the dump is read: be careful
+  return phi <= 0.70 ? 1e-3 : phi <= 0.82 ? 2e-4 : 1e-4;
+}
+
 Model Scenario::model() const {
   Model m;
   m.Lx = Lx;
@@ -412,7 +458,7 @@ Model Scenario::model() const {
   m.Gamma = Gamma;
   m.noise_distribution =
       noise_distribution == "uniform" ? NoiseDistribution::Uniform : NoiseDistribution::Gaussian;
-  m.dt = dt;
+  m.dt = backend_dt();
   m.seed = seed;
   m.species[0] = {big.mass, big.drag};
   m.species[1] = {small.mass, small.drag};
@@ -438,6 +484,7 @@ std::string Scenario::to_toml() const {
           else if constexpr (std::is_same_v<R, OptRealRef>) value = v ? format_real(*v) : "";
           else if constexpr (std::is_same_v<R, OptIntRef>) value = v ? std::to_string(*v) : "";
           else if constexpr (std::is_same_v<R, StrRef>) value = format_string(v);
+          else if constexpr (std::is_same_v<R, BoolRef>) value = v ? "true" : "false";
           else if constexpr (std::is_same_v<R, RealListRef>) {
             value = "[";
             for (std::size_t i = 0; i < v.size(); ++i) value += (i ? ", " : "") + format_real(v[i]);

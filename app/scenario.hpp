@@ -61,6 +61,21 @@ struct Scenario {
   // [reference]
   double skin = 0.15;            // neighbour-list skin (cm)
 
+  // [box2d]: the Box2D backend (physics/box2d_backend.hpp has the reasons)
+  double box2d_dt = 0;                 // its time step (s); 0 = chosen from the density
+  std::int64_t box2d_velocity_iterations = 8;  // solver velocity iterations per Step (1)
+  std::int64_t box2d_position_iterations = 3;  // overlap-correction iterations per Step (1)
+  std::int64_t box2d_substeps = 1;     // b2World::Step calls per time step (1)
+  bool box2d_warm_starting = false;    // off: it blew up dense states
+  bool box2d_continuous = false;       // time-of-impact collision (off: walls are thick)
+  bool box2d_double_positions = true;  // positions in double beside Box2D's floats
+  double box2d_wrap_hysteresis = 1.0;  // cm past the seam before a wrap
+  double box2d_ghost_margin = 0.5;     // cm of extra ghost strip (> v_max dt)
+  double box2d_wall_thickness = 10.0;  // cm
+
+  // The time step the selected backend uses (s).
+  double backend_dt() const;
+
   // [video]
   double video_fps = 25;              // frames per second of video.mp4 (1/s)
   double video_speedup = 5;           // simulated seconds per second of video (1)

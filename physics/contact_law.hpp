@@ -48,11 +48,12 @@ inline double stability_limit(const PairCoefficients& c) {
   return 2.0 / c.omega0 * (std::sqrt(1.0 + z * z) - z);
 }
 
-// Normal force magnitude along n (positive = repulsive) for overlap d (cm)
-// and normal relative velocity vn = (v_i - v_j) . n (cm/s), n pointing to i.
-// No clamp at zero: the paper's law, and the one for which e is exact.
-inline double normal_force(const PairCoefficients& c, double overlap, double vn) {
-  return c.kn * overlap - c.gamma_meff * vn;
+// Normal force along n (dyn; positive = repulsive) for overlap d (cm) and
+// normal relative velocity vn = (v_i - v_j) . n (cm/s), n pointing to i;
+// gamma_meff = gamma_n m_eff of the pair (g/s). No clamp at zero: the paper's
+// law, and the one for which e is exact.
+inline double normal_force(double kn, double gamma_meff, double overlap, double vn) {
+  return kn * overlap - gamma_meff * vn;
 }
 
 }  // namespace trayseg

@@ -227,17 +227,17 @@ class ReferenceBackend final : public Backend {
       const double gm = fixed_[j]   ? wall_gm_[si]
                         : fixed_[i] ? wall_gm_[species_[j]]
                                     : pair_gm_[si][species_[j]];
-      const double f = kn * (rc - r) - gm * vn;
+      const double f = normal_force(kn, gm, rc - r, vn);
       fx += f * nx;
       fy += f * ny;
     }
     if (yi < ri) {  // wall y = 0, normal +y
-      const double f = kn * (ri - yi) - wall_gm_[si] * vyi;
+      const double f = normal_force(kn, wall_gm_[si], ri - yi, vyi);
       fy += f;
       wall_bottom_[i] += f * dt;
     }
     if (yi > m_.Ly - ri) {  // wall y = Ly, normal -y
-      const double f = kn * (yi + ri - m_.Ly) + wall_gm_[si] * vyi;
+      const double f = normal_force(kn, wall_gm_[si], yi + ri - m_.Ly, -vyi);
       fy -= f;
       wall_top_[i] += f * dt;
     }
