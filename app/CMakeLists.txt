@@ -1,6 +1,7 @@
 # Scenario files, initial states, outputs and the command line.
 add_library(trayseg_app STATIC
   bench.cpp
+  compare.cpp
   dump.cpp
   initial_state.cpp
   run.cpp

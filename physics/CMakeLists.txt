@@ -1,5 +1,6 @@
 # The physics: contact law, tray bath, neighbour list, packing, backends.
 add_library(trayseg_physics STATIC
+  analysis.cpp
   box2d_backend.cpp
   neighbor_list.cpp
   packing.cpp

@@ -1,0 +1,1 @@
+// Placeholder: analysis measures (issue 4/5) are being written.
