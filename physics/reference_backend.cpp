@@ -31,6 +31,7 @@ class ReferenceBackend final : public Backend {
     if (opt.threads < 1) throw std::invalid_argument("threads must be >= 1");
     const std::size_t n = init.size();
     x_ = init.x; y_ = init.y; vx_ = init.vx; vy_ = init.vy;
+    xn_ = x_; yn_ = y_; vxn_ = vx_; vyn_ = vy_;
     species_ = init.species; fixed_ = init.fixed;
     radius_.resize(n);
     for (std::size_t i = 0; i < n; ++i) {
@@ -45,7 +46,7 @@ class ReferenceBackend final : public Backend {
       wall_gm_[a] = m.wall(a).gamma_meff;
       for (int b = 0; b < kSpeciesCount; ++b) pair_gm_[a][b] = m.pair(a, b).gamma_meff;
     }
-    rebuild();
+    rebuild(current());
     compute_forces_serial();
   }
 
@@ -79,40 +80,50 @@ class ReferenceBackend final : public Backend {
     if (nsteps == 0) return;
     const std::size_t n = x_.size();
     const int nthreads = std::max(1, std::min<int>(opt_.threads, int(n / 64) + 1));
+    // Two buffers of positions and velocities: step k reads one and writes
+    // the other, so the forces of step k (which read the written buffer)
+    // never race with the moves of step k + 1 (which write the first one):
+    // one barrier per step is enough.
+    const View a = view(x_, y_, vx_, vy_), b = view(xn_, yn_, vxn_, vyn_);
     if (nthreads == 1) {
+      View in = a, out = b;
       for (std::uint64_t s = 0; s < nsteps; ++s) {
-        const double d2 = first_half(0, n, step_ + s, s > 0);
-        if (d2 > rebuild_trigger()) rebuild();
-        forces(0, n);
+        const double d2 = first_half(0, n, step_ + s, s > 0, in, out);
+        if (d2 > rebuild_trigger()) rebuild(out);
+        forces(0, n, out);
+        std::swap(in, out);
       }
-      final_kick(0, n);
-      step_ += nsteps;
-      return;
-    }
-    // One parallel region for the whole block; each thread owns a fixed
-    // range of discs. Two barriers per step: after the positions move, and
-    // after the forces are known.
-    std::vector<double> thread_max(std::size_t(nthreads) * 8, 0.0);  // padded per thread
-    omp_set_dynamic(0);
+      final_kick(0, n, in);
+    } else {
+      // One parallel region for the whole block; each thread owns a fixed
+      // range of discs.
+      std::vector<double> thread_max(std::size_t(nthreads) * 16, 0.0);  // [parity][thread], padded
+      omp_set_dynamic(0);
 #pragma omp parallel num_threads(nthreads)
-    {
-      const std::size_t t = std::size_t(omp_get_thread_num()), chunk = (n + nthreads - 1) / nthreads;
-      const std::size_t lo = std::min(n, t * chunk), hi = std::min(n, lo + chunk);
-      for (std::uint64_t s = 0; s < nsteps; ++s) {
-        thread_max[t * 8] = first_half(lo, hi, step_ + s, s > 0);
+      {
+        const std::size_t t = std::size_t(omp_get_thread_num()), chunk = (n + nthreads - 1) / nthreads;
+        const std::size_t lo = std::min(n, t * chunk), hi = std::min(n, lo + chunk);
+        View in = a, out = b;
+        for (std::uint64_t s = 0; s < nsteps; ++s) {
+          double* mx = thread_max.data() + (s & 1) * std::size_t(nthreads) * 8;
+          mx[t * 8] = first_half(lo, hi, step_ + s, s > 0, in, out);
 #pragma omp barrier
-        double all = 0;
-        for (int k = 0; k < nthreads; ++k) all = std::max(all, thread_max[std::size_t(k) * 8]);
-        if (all > rebuild_trigger()) {
-#pragma omp barrier
+          double all = 0;
+          for (int k = 0; k < nthreads; ++k) all = std::max(all, mx[std::size_t(k) * 8]);
+          if (all > rebuild_trigger()) {
 #pragma omp master
-          rebuild();
+            rebuild(out);
 #pragma omp barrier
+          }
+          forces(lo, hi, out);
+          std::swap(in, out);
         }
-        forces(lo, hi);
 #pragma omp barrier
+        final_kick(lo, hi, in);
       }
-      final_kick(lo, hi);
+    }
+    if (nsteps % 2 == 1) {  // the state is in the second buffer: make it the first
+      std::swap(x_, xn_); std::swap(y_, yn_); std::swap(vx_, vxn_); std::swap(vy_, vyn_);
     }
     step_ += nsteps;
   }
@@ -149,66 +160,84 @@ class ReferenceBackend final : public Backend {
   // a separate addition so that the bits do not depend on how a run is
   // split into blocks. Returns the largest squared displacement since the
   // last neighbour-list build (cm^2).
-  double first_half(std::size_t lo, std::size_t hi, std::uint64_t step, bool pending) {
+  struct View {
+    double *x, *y, *vx, *vy;
+  };
+  static View view(std::vector<double>& x, std::vector<double>& y, std::vector<double>& vx,
+                   std::vector<double>& vy) {
+    return {x.data(), y.data(), vx.data(), vy.data()};
+  }
+  View current() { return view(x_, y_, vx_, vy_); }
+
+  double first_half(std::size_t lo, std::size_t hi, std::uint64_t step, bool pending, View in,
+                    View out) {
     const double hdt = 0.5 * m_.dt;
     const TrayBath::StepCoefficients k = bath_.coefficients(step);
     double dmax = 0;
     for (std::size_t i = lo; i < hi; ++i) {
-      if (fixed_[i]) continue;
+      if (fixed_[i]) {
+        out.x[i] = in.x[i]; out.y[i] = in.y[i]; out.vx[i] = 0; out.vy[i] = 0;
+        continue;
+      }
       const int sp = species_[i];
       const double ax = fx_[i] * inv_mass_[sp], ay = fy_[i] * inv_mass_[sp];
-      double vx = vx_[i], vy = vy_[i];
+      double vx = in.vx[i], vy = in.vy[i];
       if (pending) { vx += hdt * ax; vy += hdt * ay; }
       vx += hdt * ax;
       vy += hdt * ay;
-      double x = x_[i] + hdt * vx, y = y_[i] + hdt * vy;
+      double x = in.x[i] + hdt * vx, y = in.y[i] + hdt * vy;
       bath_.apply(k, sp, std::uint32_t(i), step, vx, vy);
       x += hdt * vx;
       y += hdt * vy;
-      x_[i] = x; y_[i] = y; vx_[i] = vx; vy_[i] = vy;
+      out.x[i] = x; out.y[i] = y; out.vx[i] = vx; out.vy[i] = vy;
       const double ddx = x - x0_[i], ddy = y - y0_[i];
       dmax = std::max(dmax, ddx * ddx + ddy * ddy);
     }
     return dmax;
   }
 
-  void forces(std::size_t lo, std::size_t hi) {
-    for (std::size_t i = lo; i < hi; ++i) force_on(i, m_.dt);
+  void forces(std::size_t lo, std::size_t hi, View s) {
+    for (std::size_t i = lo; i < hi; ++i) force_on(i, m_.dt, s);
   }
 
   // The last B of a block, so that read_state sees full-step velocities.
-  void final_kick(std::size_t lo, std::size_t hi) {
+  void final_kick(std::size_t lo, std::size_t hi, View s) {
     const double hdt = 0.5 * m_.dt;
     for (std::size_t i = lo; i < hi; ++i) {
       if (fixed_[i]) continue;
       const int sp = species_[i];
-      vx_[i] += hdt * (fx_[i] * inv_mass_[sp]);
-      vy_[i] += hdt * (fy_[i] * inv_mass_[sp]);
+      s.vx[i] += hdt * (fx_[i] * inv_mass_[sp]);
+      s.vy[i] += hdt * (fy_[i] * inv_mass_[sp]);
     }
   }
 
-  void rebuild() {
+  void rebuild(View s) {
     const std::size_t n = x_.size();
     for (std::size_t i = 0; i < n; ++i) {
-      if (x_[i] >= m_.Lx) x_[i] -= m_.Lx;
-      else if (x_[i] < 0) x_[i] += m_.Lx;
-      if (x_[i] >= m_.Lx || x_[i] < 0) {  // moved more than Lx: only a blown-up state does this
-        x_[i] = std::fmod(x_[i], m_.Lx);
-        if (x_[i] < 0) x_[i] += m_.Lx;
+      double& x = s.x[i];
+      if (x >= m_.Lx) x -= m_.Lx;
+      else if (x < 0) x += m_.Lx;
+      if (x >= m_.Lx || x < 0) {  // moved more than Lx: only a blown-up state does this
+        x = std::fmod(x, m_.Lx);
+        if (x < 0) x += m_.Lx;
       }
     }
-    x0_ = x_;
-    y0_ = y_;
-    nl_.build(x_.data(), y_.data(), radius_.data(), n, m_.Lx, m_.Ly, opt_.skin);
+    x0_.assign(s.x, s.x + n);
+    y0_.assign(s.y, s.y + n);
+    nl_.build(s.x, s.y, radius_.data(), n, m_.Lx, m_.Ly, opt_.skin);
   }
 
   void compute_forces_serial() {
-    for (std::size_t i = 0; i < x_.size(); ++i) force_on(i, 0.0);
+    for (std::size_t i = 0; i < x_.size(); ++i) force_on(i, 0.0, current());
   }
 
-  // Force on disc i from its neighbours and the walls; accumulates the wall
-  // and fixed-disc impulses over dt (s).
-  void force_on(std::size_t i, double dt) {
+  // Force on disc i from its neighbours and the walls, in state s;
+  // accumulates the wall and fixed-disc impulses over dt (s).
+  void force_on(std::size_t i, double dt, View s) {
+    const double* x_ = s.x;
+    const double* y_ = s.y;
+    const double* vx_ = s.vx;
+    const double* vy_ = s.vy;
     const double xi = x_[i], yi = y_[i], vxi = vx_[i], vyi = vy_[i], ri = radius_[i];
     const int si = species_[i];
     const double kn = m_.kn, Lx = m_.Lx;
@@ -268,7 +297,9 @@ class ReferenceBackend final : public Backend {
   Model m_;
   BackendOptions opt_;
   TrayBath bath_;
-  std::vector<double> x_, y_, vx_, vy_, fx_, fy_, radius_, x0_, y0_;
+  std::vector<double> x_, y_, vx_, vy_;      // state at the current step (cm, cm/s)
+  std::vector<double> xn_, yn_, vxn_, vyn_;  // the second buffer, written by the next step
+  std::vector<double> fx_, fy_, radius_, x0_, y0_;
   std::vector<double> wall_bottom_, wall_top_, fixed_ix_, fixed_iy_;  // impulses (dyn s)
   std::vector<std::uint8_t> species_, fixed_;
   double inv_mass_[kSpeciesCount];        // 1/M (1/g)
