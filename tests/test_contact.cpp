@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 namespace trayseg::test {
 namespace {
 
@@ -63,6 +65,8 @@ TEST_P(HeadOn, RestitutionAndContactTime) {
   const Model m = paper_model(6e-6, false, false);
   const PairCoefficients pc = c.b < 0 ? m.wall(c.a) : m.pair(c.a, c.b);
   const Collision r = collide(c.a, c.b, v, 6e-6);
+  std::printf("measured: species %d vs %d at %g cm/s: e = %.5f, t_c = %.4f ms (law %.4f ms)\n", c.a,
+              c.b, v, r.e, r.tc * 1e3, pc.contact_time * 1e3);
   EXPECT_NEAR(r.e, 0.800, 0.005) << "v = " << v;
   EXPECT_NEAR(r.tc, pc.contact_time, 0.01 * pc.contact_time) << "v = " << v;
   if (c.tc_paper > 0) {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 namespace trayseg::test {
 namespace {
 
@@ -72,6 +74,9 @@ TEST_P(FreeDisc, MatchesEquationFive) {
   }
   const Fit fv = fit_sinusoid(t, vx, w);
   const Fit fx = fit_sinusoid(t, x, w);
+  std::printf("measured: species %d dt %g s: velocity amplitude %.5f cm/s, lag %.4f deg, "
+              "displacement amplitude %.6f cm\n",
+              e.species, dt, fv.amplitude, fv.lag * 180 / kPi, fx.amplitude);
   EXPECT_NEAR(fv.amplitude, e.v_amp, 0.005 * e.v_amp);
   EXPECT_NEAR(fv.lag * 180 / kPi, e.lag_deg, 0.005 * e.lag_deg);
   EXPECT_NEAR(fx.amplitude, e.x_amp, 0.01 * e.x_amp);  // x_amp of physics.md has 3-4 digits

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 namespace trayseg::test {
 namespace {
 
@@ -53,6 +55,8 @@ TEST_P(NoiseTemperature, EquipartitionPerSpecies) {
     const double err = std::sqrt(1.31 * var / count[sp]);
     const double expect = m.Gamma / m.species[sp].drag;  // 0.714 (big), 0.588 (small) erg
     RecordProperty(sp == 0 ? "kT_big" : "kT_small", std::to_string(mean) + " +- " + std::to_string(err));
+    std::printf("measured: species %d: M<v^2> = %.4f +- %.4f erg (Gamma/mu = %.4f, %+.2f%%)\n", sp, mean,
+                err, expect, 100 * (mean / expect - 1));
     EXPECT_LT(err, 0.01 * expect) << "the sample is too small for a 3% test";
     EXPECT_NEAR(mean, expect, 0.03 * expect) << "species " << sp << ": " << mean << " +- " << err;
   }
