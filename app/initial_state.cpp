@@ -73,6 +73,7 @@ DiscState build_initial_state(const Scenario& s) {
   rq.Lx = s.Lx;
   rq.Ly = s.Ly;
   rq.seed = s.seed;
+  rq.max_overlap = s.init_max_overlap;
   for (std::size_t i = 0; i < d.size(); ++i) {
     const bool big = std::int64_t(i) < nb;
     d.species[i] = big ? 0 : 1;
@@ -91,7 +92,10 @@ DiscState build_initial_state(const Scenario& s) {
   const PackingResult res = pack_discs(rq);
   if (!res.ok)
     throw ScenarioError(s.source + ": keys 'species.*.area_fraction': cannot pack " +
-                        std::to_string(d.size()) + " discs without overlap (" + res.message + ")");
+                        std::to_string(d.size()) + " discs without overlap (" + res.message + ")" +
+                        (s.init_max_overlap > 0 ? std::string()
+                                                : "; init.max_overlap > 0 (e.g. 0.02) accepts a "
+                                                  "compressed start with small overlaps"));
   d.x = res.x;
   d.y = res.y;
   return d;

@@ -1,5 +1,6 @@
 // trayseg: granular mixtures on a horizontally oscillating tray.
 #include "bench.hpp"
+#include "compare.hpp"
 #include "run.hpp"
 #include "run_folder.hpp"
 
@@ -41,6 +42,23 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--seconds", bench.seconds, "wall time per measurement (s)")->check(CLI::PositiveNumber);
   bench_cmd->add_option("--rounds", bench.rounds, "alternating rounds, best kept")->check(CLI::PositiveNumber);
 
+  trayseg::CompareOptions compare;
+  auto* compare_cmd = app.add_subcommand(
+      "compare", "run the reference and Box2D from one initial state, same seed and time step: "
+                 "compare.csv, compare.json, compare.mp4, compare_overlay.mp4, compare.png");
+  compare_cmd->add_option("scenario", compare.scenario, "scenario file (TOML)")->required();
+  compare_cmd->add_option("--out", compare.out, "output folder (default runs/compare_<scenario name>)");
+  compare_cmd->add_option("--set", compare.overrides, "override a scenario key for both backends: key=value (repeatable)");
+  compare_cmd->add_option("--threshold", compare.threshold,
+                          "decorrelation: mean position difference in units of D_b (default 0.5)")
+      ->check(CLI::PositiveNumber);
+  compare_cmd->add_option("--overlay-speedup", compare.overlay_speedup,
+                          "simulated seconds per second of compare_overlay.mp4 (default 0.25)")
+      ->check(CLI::PositiveNumber);
+  compare_cmd->add_flag("--force", compare.force, "write into a non-empty output folder");
+  compare_cmd->add_flag("!--no-progress", compare.progress, "no progress line on stderr");
+  compare_cmd->add_flag("!--no-video", compare.video, "no compare.mp4 and compare_overlay.mp4");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -50,6 +68,7 @@ int main(int argc, char** argv) {
   }
   if (*run_cmd) return trayseg::run_command(run);
   if (*bench_cmd) return trayseg::bench_command(bench);
+  if (*compare_cmd) return trayseg::compare_command(compare);
   if (*render_cmd) {
     try {
       // The [video] keys of the run's resolved scenario; its init.file may have moved.

@@ -86,6 +86,9 @@ const std::vector<Key>& schema() {
        "dump file, or run folder holding dump.lammpstrj, for kind = \"file\""},
       {"init.frame", IntRef(REF(init_frame)), Bound::Any,
        "frame of that dump, 0-based; -1 = the last"},
+      {"init.max_overlap", RealRef(REF(init_max_overlap)), Bound::Fraction01,
+       "largest overlap / D accepted in a mixed or layered start (1): 0 = overlap-free; mixed states "
+       "above a total area fraction of about 0.86 need > 0 (a compressed start, relaxed by the dynamics)"},
       {"reference.skin", RealRef(REF(skin)), Bound::Positive,
        "neighbour-list skin of the reference backend (cm)"},
       {"box2d.dt", RealRef(REF(box2d_dt)), Bound::NonNegative,

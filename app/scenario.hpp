@@ -57,6 +57,7 @@ struct Scenario {
   std::string init_kind = "mixed";  // "mixed" | "layers" | "file"
   std::string init_file;            // dump file or run folder, for "file"
   std::int64_t init_frame = -1;     // frame of that dump (0-based; -1 = last)
+  double init_max_overlap = 0;      // overlap / D accepted above ~0.86, where no mixed state is overlap-free (1)
 
   // [reference]
   double skin = 0.15;            // neighbour-list skin (cm)

@@ -9,6 +9,7 @@ add_executable(trayseg_tests
   test_box2d.cpp
   test_render.cpp
   test_compare.cpp
+  test_analysis.cpp
 )
 target_link_libraries(trayseg_tests PRIVATE trayseg_app GTest::gtest_main)
 target_compile_definitions(trayseg_tests PRIVATE

@@ -1,1 +1,288 @@
-// Placeholder: comparison tests.
+// `trayseg compare`: a short run writes every output with the expected
+// columns and rows; at t = 0 both backends hold the shared initial state; the
+// per-disc difference grows and stays finite; the videos are H.264; bad input
+// is refused (exit 2) before any folder exists.
+#include "analysis.hpp"
+#include "box2d_backend.hpp"
+#include "compare.hpp"
+#include "initial_state.hpp"
+#include "run.hpp"
+#include "scenario.hpp"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace trayseg::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kStripes = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
+// The stripes scenario on a 10 x 10 cm tray (38 big + 86 small discs), 0.5 s,
+// a sample every 0.05 s and a video frame every 0.04 s.
+const std::vector<std::string> kSmall = {"tray.Lx=10", "tray.Ly=10", "run.duration=0.5",
+                                         "run.series_interval=0.05", "video.speedup=1"};
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("trayseg_test_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+std::string run_capture(const std::string& cmd) {
+  std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
+  if (!p) return "";
+  std::string out;
+  char buf[512];
+  while (fgets(buf, sizeof buf, p.get())) out += buf;
+  return out;
+}
+
+int run_binary(const std::string& args) {
+  const int rc = std::system((std::string(TRAYSEG_BINARY) + " " + args + " 2>/dev/null").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> f;
+  std::stringstream ss(line);
+  std::string x;
+  while (std::getline(ss, x, ',')) f.push_back(x);
+  return f;
+}
+
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<double>> rows;
+  std::size_t col(const std::string& name) const {
+    for (std::size_t k = 0; k < header.size(); ++k)
+      if (header[k] == name) return k;
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+};
+
+Csv read_csv(const fs::path& p) {
+  Csv c;
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  c.header = split(line);
+  while (std::getline(in, line)) {
+    std::vector<double> r;
+    for (const auto& f : split(line)) r.push_back(std::strtod(f.c_str(), nullptr));
+    c.rows.push_back(r);
+  }
+  return c;
+}
+
+// Box2D keeps positions relative to the tray centre (x - Lx/2, y - Ly/2) and
+// adds the half-lengths back in read_state: at t = 0 it reports exactly these.
+DiscState centred_round_trip(const DiscState& d, double Lx, double Ly) {
+  DiscState r = d;
+  const double hx = 0.5 * Lx, hy = 0.5 * Ly;
+  for (std::size_t i = 0; i < d.size(); ++i) {
+    r.x[i] = (d.x[i] - hx) + hx;
+    r.y[i] = (d.y[i] - hy) + hy;
+  }
+  return r;
+}
+
+TEST(Compare, TimeStepIsBox2DsCappedByTheReference) {
+  const Scenario s = load_scenario(kStripes, {});
+  const CompareTimeStep t = compare_time_step(s);
+  EXPECT_EQ(t.box2d_dt, 1e-3);  // automatic: total area fraction 0.64 <= 0.70
+  EXPECT_NEAR(t.reference_limit, 5.1029e-4, 1e-7);
+  EXPECT_EQ(t.stiffest, "small-small");
+  EXPECT_EQ(t.cap, 2.5e-4);  // 0.5 x 5.1029e-4 = 2.551e-4, two digits, rounded down
+  EXPECT_TRUE(t.capped);
+  EXPECT_EQ(t.dt, 2.5e-4);
+  const CompareTimeStep u = compare_time_step(load_scenario(kStripes, {"box2d.dt=1e-4"}));
+  EXPECT_FALSE(u.capped);
+  EXPECT_EQ(u.dt, 1e-4);
+}
+
+TEST(Compare, BothBackendsStartFromTheSharedInitialState) {
+  Scenario s = load_scenario(kStripes, {"tray.Lx=10", "tray.Ly=10"});
+  const DiscState init = build_initial_state(s);
+  s.dt = s.box2d_dt = compare_time_step(s).dt;
+  Scenario sr = s, sb = s;
+  sr.backend = "reference";
+  sb.backend = "box2d";
+  const auto r = make_backend(sr, init, 1);
+  const auto b = make_backend(sb, init, 1);
+  DiscState a, c;
+  r->read_state(a);
+  b->read_state(c);
+  EXPECT_EQ(a.x, init.x);
+  EXPECT_EQ(a.y, init.y);
+  const DiscState expect = centred_round_trip(init, s.Lx, s.Ly);
+  EXPECT_EQ(c.x, expect.x);
+  EXPECT_EQ(c.y, expect.y);
+  // So the position difference at t = 0 is that rounding only: at most half a
+  // unit in the last place of Lx/2 per coordinate (0 for most discs).
+  const PositionDifference p = position_difference(a, c, s.Lx);
+  const PositionDifference q = position_difference(init, expect, s.Lx);
+  EXPECT_EQ(p.mean, q.mean);
+  EXPECT_EQ(p.max, q.max);
+  const double ulp = std::nextafter(0.5 * s.Lx, 1e300) - 0.5 * s.Lx;
+  EXPECT_LE(p.max, std::sqrt(2.0) * ulp);
+}
+
+TEST(Compare, ShortRunWritesEveryOutput) {
+  const fs::path out = fresh_dir("compare");
+  CompareOptions o;
+  o.scenario = kStripes;
+  o.overrides = kSmall;
+  o.out = out.string();
+  o.progress = false;
+  ASSERT_EQ(compare_command(o), kExitOk);
+  for (const char* f : {"compare.csv", "compare.json", "compare.mp4", "compare_overlay.mp4",
+                        "compare.png", "scenario.toml"})
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+
+  const Csv c = read_csv(out / "compare.csv");
+  std::vector<std::string> expect = {"t", "dr_mean_Db", "dr_max_Db"};
+  for (const char* b : {"reference", "box2d"})
+    for (const char* q : {"kT_big", "kT_small", "kT_ratio", "order", "m_star", "Sx_peak", "Sy_peak"})
+      expect.push_back(std::string(q) + "_" + b);
+  EXPECT_EQ(c.header, expect);
+  ASSERT_EQ(c.rows.size(), 11u);  // t = 0, 0.05, ..., 0.5
+  for (std::size_t k = 0; k < c.rows.size(); ++k) {
+    ASSERT_EQ(c.rows[k].size(), expect.size()) << "row " << k;
+    EXPECT_NEAR(c.rows[k][0], 0.05 * double(k), 1e-9);
+  }
+  const std::size_t mean = c.col("dr_mean_Db"), max = c.col("dr_max_Db");
+  // t = 0: the shared initial state, up to Box2D's centred read-back
+  // (see BothBackendsStartFromTheSharedInitialState): below 1e-15 D_b.
+  EXPECT_EQ(c.rows[0][0], 0.0);
+  EXPECT_LE(c.rows[0][mean], 1e-15);
+  EXPECT_LE(c.rows[0][max], 1e-15);
+  // Then the trajectories part: the difference grows, but stays a finite
+  // distance inside the tray (minimum image: at most sqrt((Lx/2)^2 + Ly^2)).
+  const double bound = std::hypot(5.0, 10.0);
+  for (std::size_t k = 1; k < c.rows.size(); ++k) {
+    EXPECT_TRUE(std::isfinite(c.rows[k][mean]) && std::isfinite(c.rows[k][max])) << "row " << k;
+    EXPECT_GT(c.rows[k][mean], 1e-6) << "row " << k;
+    EXPECT_LE(c.rows[k][mean], c.rows[k][max]);
+    EXPECT_LE(c.rows[k][max], bound);
+  }
+  EXPECT_GT(c.rows.back()[mean], c.rows[1][mean]);
+  // Observables: kT finite and positive after t = 0, m* in 1..floor(Lx / 2 D_b).
+  for (const char* b : {"reference", "box2d"}) {
+    const std::size_t kb = c.col(std::string("kT_big_") + b), ms = c.col(std::string("m_star_") + b);
+    const std::size_t od = c.col(std::string("order_") + b);
+    EXPECT_EQ(c.rows[0][kb], 0.0);  // discs start at rest
+    for (std::size_t k = 1; k < c.rows.size(); ++k) {
+      EXPECT_GT(c.rows[k][kb], 0.0);
+      EXPECT_TRUE(std::isfinite(c.rows[k][kb]));
+      EXPECT_GE(c.rows[k][ms], 1.0);
+      EXPECT_LE(c.rows[k][ms], 5.0);
+      EXPECT_TRUE(std::isfinite(c.rows[k][od]));
+      EXPECT_LT(std::fabs(c.rows[k][od]), 1.0);
+    }
+  }
+  // Both start from one state: the same analysis at t = 0.
+  EXPECT_EQ(c.rows[0][c.col("order_reference")], c.rows[0][c.col("order_box2d")]);
+  EXPECT_EQ(c.rows[0][c.col("m_star_reference")], c.rows[0][c.col("m_star_box2d")]);
+
+  nlohmann::json j;
+  std::ifstream(out / "compare.json") >> j;
+  EXPECT_EQ(j["status"], "completed");
+  EXPECT_EQ(j["discs"], 124);
+  EXPECT_EQ(j["steps"], 2000);
+  EXPECT_EQ(j["time_step"]["dt"], 2.5e-4);
+  EXPECT_EQ(j["time_step"]["box2d_dt"], 1e-3);
+  EXPECT_EQ(j["time_step"]["capped"], true);
+  EXPECT_EQ(j["backends"]["reference"]["model_dt"], 2.5e-4);
+  EXPECT_EQ(j["backends"]["box2d"]["model_dt"], 2.5e-4);
+  EXPECT_GT(j["backends"]["reference"]["wall_time"].get<double>(), 0.0);
+  EXPECT_GT(j["backends"]["box2d"]["wall_time"].get<double>(), 0.0);
+  EXPECT_EQ(j["decorrelation"]["threshold_Db"], 0.5);
+  const bool reached = j["decorrelation"]["reached"];
+  bool above = false;
+  for (const auto& r : c.rows) above = above || r[mean] > 0.5;
+  EXPECT_EQ(reached, above);
+  for (const char* q : {"kT_big", "kT_small", "kT_ratio", "order", "m_star", "Sx_peak"}) {
+    const auto& b = j["statistics"][q];
+    ASSERT_TRUE(b["reference"].is_number()) << q;
+    ASSERT_TRUE(b["box2d"].is_number()) << q;
+    EXPECT_NEAR(b["difference"].get<double>(), b["box2d"].get<double>() - b["reference"].get<double>(), 1e-12);
+  }
+  EXPECT_EQ(j["outputs"]["video"]["codec"], "avc1");
+  EXPECT_EQ(j["outputs"]["video"]["frames"], 13);  // t = 0, 0.04, ..., 0.48
+
+  // ffprobe reads both videos as H.264 with the frames written.
+  for (const char* f : {"compare.mp4", "compare_overlay.mp4"}) {
+    const std::string probe = run_capture(
+        "ffprobe -v error -select_streams v:0 -count_frames -show_entries stream=codec_name,nb_read_frames "
+        "-of csv=p=0 '" + (out / f).string() + "'");
+    EXPECT_EQ(probe.substr(0, 5), "h264,") << f << ": " << probe;
+    const int frames = std::atoi(probe.substr(5).c_str());
+    const std::string key = std::string(f) == "compare.mp4" ? "video" : "overlay_video";
+    EXPECT_EQ(frames, j["outputs"][key]["frames"].get<int>()) << f;
+    EXPECT_GT(frames, 1) << f;
+  }
+  const cv::Mat png = cv::imread((out / "compare.png").string());
+  ASSERT_FALSE(png.empty());
+  EXPECT_EQ(png.cols, 1200);
+  EXPECT_EQ(png.rows, 1380);
+  fs::remove_all(out);
+}
+
+TEST(Compare, RefusesANonEmptyFolderWithoutForce) {
+  const fs::path out = fresh_dir("compare_busy");
+  fs::create_directories(out);
+  std::ofstream(out / "keep.txt") << "mine\n";
+  CompareOptions o;
+  o.scenario = kStripes;
+  o.overrides = kSmall;
+  o.out = out.string();
+  o.progress = false;
+  o.video = false;
+  EXPECT_EQ(compare_command(o), kExitBadInput);
+  EXPECT_FALSE(fs::exists(out / "compare.csv"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(out), fs::directory_iterator()), 1);
+  fs::remove_all(out);
+}
+
+TEST(Compare, BadInputMakesNoFolder) {
+  const fs::path out = fresh_dir("compare_bad");
+  CompareOptions o;
+  o.scenario = kStripes;
+  o.out = out.string();
+  o.progress = false;
+  o.overrides = {"tray.Lx=-1"};
+  EXPECT_EQ(compare_command(o), kExitBadInput);
+  o.overrides = {"no.such_key=1"};
+  EXPECT_EQ(compare_command(o), kExitBadInput);
+  o.overrides = kSmall;
+  o.threshold = 0;
+  EXPECT_EQ(compare_command(o), kExitBadInput);
+  o.threshold = 0.5;
+  o.scenario = kStripes + ".missing";
+  EXPECT_EQ(compare_command(o), kExitBadInput);
+  EXPECT_FALSE(fs::exists(out));
+  // The command line: the same refusals, exit 2.
+  const std::string dir = " --out '" + out.string() + "'";
+  EXPECT_EQ(run_binary("compare '" + kStripes + "' --set tray.Ly=0" + dir), 2);
+  EXPECT_EQ(run_binary("compare '" + kStripes + "' --threshold -1" + dir), 2);
+  EXPECT_EQ(run_binary("compare" + dir), 2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+}  // namespace
+}  // namespace trayseg::test
