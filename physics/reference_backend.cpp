@@ -18,11 +18,40 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <stdexcept>
+#include <thread>
+
+#include <immintrin.h>
 
 namespace trayseg {
 namespace {
+
+// A sense-reversing barrier that spins (then yields, so that an
+// oversubscribed machine still progresses): much cheaper than a futex wake-up
+// when each step takes only tens of microseconds.
+class SpinBarrier {
+ public:
+  explicit SpinBarrier(int n) : n_(n) {}
+  void wait() {
+    const bool sense = !sense_.load(std::memory_order_relaxed);
+    if (count_.fetch_add(1, std::memory_order_acq_rel) + 1 == n_) {
+      count_.store(0, std::memory_order_relaxed);
+      sense_.store(sense, std::memory_order_release);
+      return;
+    }
+    for (int spins = 0; sense_.load(std::memory_order_acquire) != sense; ++spins) {
+      if (spins < 20000) _mm_pause();
+      else std::this_thread::yield();
+    }
+  }
+
+ private:
+  const int n_;
+  std::atomic<int> count_{0};
+  std::atomic<bool> sense_{false};
+};
 
 class ReferenceBackend final : public Backend {
  public:
@@ -30,6 +59,7 @@ class ReferenceBackend final : public Backend {
       : m_(m), opt_(opt), bath_(m.bath()) {
     if (opt.threads < 1) throw std::invalid_argument("threads must be >= 1");
     const std::size_t n = init.size();
+    threads_ = std::max(1, std::min<int>(opt.threads, int(n / 64) + 1));
     x_ = init.x; y_ = init.y; vx_ = init.vx; vy_ = init.vy;
     xn_ = x_; yn_ = y_; vxn_ = vx_; vyn_ = vy_;
     species_ = init.species; fixed_ = init.fixed;
@@ -79,7 +109,7 @@ class ReferenceBackend final : public Backend {
   void advance(std::uint64_t nsteps) override {
     if (nsteps == 0) return;
     const std::size_t n = x_.size();
-    const int nthreads = std::max(1, std::min<int>(opt_.threads, int(n / 64) + 1));
+    const int nthreads = threads_;
     // Two buffers of positions and velocities: step k reads one and writes
     // the other, so the forces of step k (which read the written buffer)
     // never race with the moves of step k + 1 (which write the first one):
@@ -98,22 +128,26 @@ class ReferenceBackend final : public Backend {
       // One parallel region for the whole block; each thread owns a fixed
       // range of discs.
       std::vector<double> thread_max(std::size_t(nthreads) * 16, 0.0);  // [parity][thread], padded
+      SpinBarrier barrier(nthreads);
       omp_set_dynamic(0);
 #pragma omp parallel num_threads(nthreads)
       {
-        const std::size_t t = std::size_t(omp_get_thread_num()), chunk = (n + nthreads - 1) / nthreads;
-        const std::size_t lo = std::min(n, t * chunk), hi = std::min(n, lo + chunk);
+        const std::size_t t = std::size_t(omp_get_thread_num());
+        // Each thread's range of discs, balanced by neighbour-list length; it
+        // changes only at a rebuild, between the moves and the forces of a step.
+        std::size_t lo = split_[t], hi = split_[t + 1];
         View in = a, out = b;
         for (std::uint64_t s = 0; s < nsteps; ++s) {
           double* mx = thread_max.data() + (s & 1) * std::size_t(nthreads) * 8;
           mx[t * 8] = first_half(lo, hi, step_ + s, s > 0, in, out);
-#pragma omp barrier
+          barrier.wait();
           double all = 0;
           for (int k = 0; k < nthreads; ++k) all = std::max(all, mx[std::size_t(k) * 8]);
           if (all > rebuild_trigger()) {
-#pragma omp master
-            rebuild(out);
-#pragma omp barrier
+            if (t == 0) rebuild(out);
+            barrier.wait();
+            lo = split_[t];
+            hi = split_[t + 1];
           }
           forces(lo, hi, out);
           std::swap(in, out);
@@ -225,6 +259,17 @@ class ReferenceBackend final : public Backend {
     x0_.assign(s.x, s.x + n);
     y0_.assign(s.y, s.y + n);
     nl_.build(s.x, s.y, radius_.data(), n, m_.Lx, m_.Ly, opt_.skin);
+    // Split the discs among threads so that each gets the same work:
+    // neighbour entries plus a constant for the per-disc update.
+    split_.assign(std::size_t(threads_) + 1, n);
+    split_[0] = 0;
+    const double total = double(nl_.pair_entries()) + 4.0 * double(n);
+    double acc = 0;
+    int next = 1;
+    for (std::size_t i = 0; i < n && next < threads_; ++i) {
+      acc += double(nl_.end(i) - nl_.begin(i)) + 4.0;
+      if (acc >= total * next / threads_) split_[std::size_t(next++)] = i + 1;
+    }
   }
 
   void compute_forces_serial() {
@@ -306,6 +351,8 @@ class ReferenceBackend final : public Backend {
   double pair_gm_[kSpeciesCount][kSpeciesCount];  // gamma_n m_eff (g/s)
   double wall_gm_[kSpeciesCount];         // same against a wall or fixed disc (g/s)
   NeighborList nl_;
+  int threads_ = 1;                  // worker threads actually used
+  std::vector<std::size_t> split_;   // thread t owns discs [split_[t], split_[t+1])
   std::uint64_t step_ = 0, diag_step_ = 0;
 };
 
