@@ -547,12 +547,7 @@ int compare_command(const CompareOptions& o) {
       throw ScenarioError("--threshold " + exact_text(o.threshold) + ": must be a positive number (D_b)");
     if (!(o.overlay_speedup > 0) || !std::isfinite(o.overlay_speedup))
       throw ScenarioError("--overlay-speedup " + exact_text(o.overlay_speedup) + ": must be > 0");
-    std::vector<std::string> warnings;
-    s = load_scenario(o.scenario, o.overrides, &warnings);
-    for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
-    if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out)) && !o.force)
-      throw ScenarioError("--out " + out.string() +
-                          ": exists and is not an empty folder; choose another or pass --force");
+    s = load_for_output(o.scenario, o.overrides, out, o.force);
     ts = compare_time_step(s);
     // Both backends from the same file and overrides, at the common step.
     auto with = [&](const std::string& backend) {

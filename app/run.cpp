@@ -121,6 +121,17 @@ struct SeriesWriter {
 
 }  // namespace
 
+Scenario load_for_output(const std::string& file, const std::vector<std::string>& overrides,
+                         const fs::path& out, bool force) {
+  std::vector<std::string> warnings;
+  Scenario s = load_scenario(file, overrides, &warnings);
+  for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
+  if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out)) && !force)
+    throw ScenarioError("--out " + out.string() +
+                        ": exists and is not an empty folder; choose another or pass --force");
+  return s;
+}
+
 int run_command(const RunOptions& o) {
   using clock = std::chrono::steady_clock;
   // 1. Everything that can refuse the input happens before the folder exists.
@@ -131,12 +142,7 @@ int run_command(const RunOptions& o) {
   fs::path out = o.out.empty() ? fs::path("runs") / fs::path(o.scenario).stem() : fs::path(o.out);
   const auto t_init = clock::now();
   try {
-    std::vector<std::string> warnings;
-    s = load_scenario(o.scenario, o.overrides, &warnings);
-    for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
-    if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out)) && !o.force)
-      throw ScenarioError("--out " + out.string() +
-                          ": exists and is not an empty folder; choose another or pass --force");
+    s = load_for_output(o.scenario, o.overrides, out, o.force);
     init = build_initial_state(s);
     backend = make_backend(s, init, threads);
   } catch (const ScenarioError& e) {

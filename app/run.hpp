@@ -5,6 +5,7 @@
 #include "renderer.hpp"
 #include "scenario.hpp"
 
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,6 +37,12 @@ int resolve_threads(int requested);
 
 // Library versions as "name": "version" pairs, for summary.json.
 std::vector<std::pair<std::string, std::string>> library_versions();
+
+// The first step of every command that writes a run folder: load and check
+// the scenario (warnings to stderr) and refuse an output folder that is not
+// empty unless `force`. Throws ScenarioError.
+Scenario load_for_output(const std::string& file, const std::vector<std::string>& overrides,
+                         const std::filesystem::path& out, bool force);
 
 int run_command(const RunOptions& options);
 

@@ -5,6 +5,7 @@
 #include "analysis.hpp"
 #include "box2d_backend.hpp"
 #include "compare.hpp"
+#include "helpers.hpp"
 #include "initial_state.hpp"
 #include "run.hpp"
 #include "scenario.hpp"
@@ -42,14 +43,6 @@ fs::path fresh_dir(const std::string& name) {
   return p;
 }
 
-std::string run_capture(const std::string& cmd) {
-  std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
-  if (!p) return "";
-  std::string out;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p.get())) out += buf;
-  return out;
-}
 
 int run_binary(const std::string& args) {
   const int rc = std::system((std::string(TRAYSEG_BINARY) + " " + args + " 2>/dev/null").c_str());

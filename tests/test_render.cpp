@@ -72,14 +72,6 @@ DiscState random_mixture(double Lx, double Ly, std::size_t n, unsigned seed) {
   return s;
 }
 
-std::string run_capture(const std::string& cmd) {
-  std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
-  if (!p) return "";
-  std::string out;
-  char buf[512];
-  while (fgets(buf, sizeof buf, p.get())) out += buf;
-  return out;
-}
 
 // ffprobe's view of the first video stream: key -> value.
 std::map<std::string, std::string> probe(const std::string& path) {
