@@ -26,7 +26,7 @@ using RealListRef = std::vector<double>& (*)(Scenario&);
 using BoolRef = bool& (*)(Scenario&);
 using Ref = std::variant<RealRef, OptRealRef, IntRef, OptIntRef, SeedRef, StrRef, RealListRef, BoolRef>;
 
-enum class Bound { Any, Positive, NonNegative, Fraction01, OpenFraction, Restitution, AtLeastOne };
+enum class Bound { Any, Positive, NonNegative, Fraction01, Restitution, AtLeastOne };
 
 struct Key {
   const char* path;
@@ -200,9 +200,6 @@ void check_bound(const Context& c, const Key& k, double v, const std::string& te
       break;
     case Bound::Fraction01:
       if (!(v >= 0 && v < 1)) fail(c, k.path, text, "must be in [0, 1)" + unit);
-      break;
-    case Bound::OpenFraction:
-      if (!(v > 0 && v < 1)) fail(c, k.path, text, "must be in (0, 1)" + unit);
       break;
     case Bound::AtLeastOne:
       if (!(v >= 1)) fail(c, k.path, text, "must be >= 1" + unit);
