@@ -51,8 +51,7 @@ DiscState from_file(const Scenario& s) {
 
 std::int64_t species_count(const SpeciesSpec& sp, double Lx, double Ly) {
   if (sp.count) return *sp.count;
-  const double d2 = sp.diameter * sp.diameter + sp.diameter_sd * sp.diameter_sd;
-  return std::llround(sp.area_fraction.value_or(0) * 4 * Lx * Ly / (kPi * d2));
+  return std::llround(sp.area_fraction.value_or(0) * 4 * Lx * Ly / (kPi * sp.mean_square_diameter()));
 }
 
 double area_fraction(const DiscState& d, int sp, double Lx, double Ly) {

@@ -356,12 +356,8 @@ void check_consistency(const Scenario& s, std::vector<std::string>* warnings, bo
                         ": must be at least 2 largest diameters (" + format_real(2 * dmax) + " cm)");
   // Area fraction: "mixed" reaches 0.88; layers hold each species in half the tray.
   if (s.init_kind != "file") {
-    auto phi_of = [&](const SpeciesSpec& sp) {
-      if (sp.area_fraction) return *sp.area_fraction;
-      const double d2 = sp.diameter * sp.diameter + sp.diameter_sd * sp.diameter_sd;
-      return double(*sp.count) * 3.14159265358979323846 * d2 / (4 * s.Lx * s.Ly);
-    };
-    const double fb = phi_of(s.big), fs = phi_of(s.small);
+    const double fb = s.big.nominal_area_fraction(s.Lx, s.Ly);
+    const double fs = s.small.nominal_area_fraction(s.Lx, s.Ly);
     const double limit = 0.88;
     if (s.init_kind == "mixed" && fb + fs > limit)
       throw ScenarioError(w + ": keys 'species.big' and 'species.small': total area fraction " +
@@ -437,13 +433,7 @@ double Scenario::backend_dt() const {
   if (box2d_dt > 0) return box2d_dt;
   // Box2D finds a contact one Step late, with overlap up to v_n dt: keep v dt
   // well below the typical gap (box2d-notes.md: 1e-3 s is fine up to 0.70).
-  double phi = 0;
-  for (const SpeciesSpec* sp : {&big, &small}) {
-    if (sp->area_fraction) phi += *sp->area_fraction;
-    else if (sp->count)
-      phi += double(*sp->count) * 3.14159265358979323846 *
-             (sp->diameter * sp->diameter + sp->diameter_sd * sp->diameter_sd) / (4 * Lx * Ly);
-  }
+  double phi = big.nominal_area_fraction(Lx, Ly) + small.nominal_area_fraction(Lx, Ly);
   if (init_kind == "file") phi = 0.82;  // unknown until the dump is read: be careful
   return phi <= 0.70 ? 1e-3 : phi <= 0.82 ? 2e-4 : 1e-4;
 }

@@ -25,6 +25,15 @@ struct SpeciesSpec {
   double diameter_sd = 0;  // standard deviation of D (cm); Gaussian cut at +-3 sd
   std::optional<double> area_fraction;  // Phi of eq. (6) (1)
   std::optional<std::int64_t> count;    // number of discs
+
+  // <D^2> of the distribution, D^2 + sd^2 (cm^2), as eq. (6) uses it.
+  double mean_square_diameter() const { return diameter * diameter + diameter_sd * diameter_sd; }
+  // Phi from area_fraction, or from count by eq. (6) (1); 0 if neither is set.
+  double nominal_area_fraction(double Lx, double Ly) const {
+    if (area_fraction) return *area_fraction;
+    if (count) return double(*count) * 3.14159265358979323846 * mean_square_diameter() / (4 * Lx * Ly);
+    return 0;
+  }
 };
 
 struct Scenario {

@@ -44,6 +44,41 @@ inline double total_px(const DiscState& d, const Model& m) {
   return p;
 }
 
+// Two discs of species sa and sb (D = 1 or 0.7 cm) approaching head-on along
+// x at relative speed v (cm/s) with equal and opposite momenta, their
+// surfaces `gap` apart (cm); sb < 0: one disc falling on the wall y = 0.
+inline DiscState head_on_pair(const Model& m, int sa, int sb, double v, double gap) {
+  const double Da = sa == 0 ? 1.0 : 0.7, Db = sb == 0 ? 1.0 : 0.7;
+  DiscState d;
+  if (sb < 0) {
+    add_disc(d, sa, Da, 20.0, Da / 2 + gap, 0.0, -v);
+  } else {
+    const double Ma = m.species[sa].mass, Mb = m.species[sb].mass;
+    add_disc(d, sa, Da, 20.0 - Da / 2 - gap / 2, 10.0, v * Mb / (Ma + Mb), 0.0);
+    add_disc(d, sb, Db, 20.0 + Db / 2 + gap / 2, 10.0, -v * Ma / (Ma + Mb), 0.0);
+  }
+  return d;
+}
+
+// Sums of M v_a^2 per species over velocity components and samples: the
+// noise-only temperature tests' statistics.
+struct EnergyMoments {
+  double sum[2] = {0, 0}, sum2[2] = {0, 0}, count[2] = {0, 0};
+  void add(const DiscState& s, const Model& m) {
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const int sp = s.species[i];
+      for (double v : {s.vx[i], s.vy[i]}) {
+        const double e = m.species[sp].mass * v * v;
+        sum[sp] += e;
+        sum2[sp] += e * e;
+        count[sp] += 1;
+      }
+    }
+  }
+  double mean(int sp) const { return sum[sp] / count[sp]; }
+  double variance(int sp) const { return sum2[sp] / count[sp] - mean(sp) * mean(sp); }
+};
+
 struct Fit {
   double amplitude = 0;  // of the fitted sinusoid
   double lag = 0;        // behind sin(w t) (rad)

@@ -162,14 +162,7 @@ Outcome collide(int sa, int sb, double v, double dt, const Box2DOptions& opt = {
   // At least 0.01 cm, and a whole number of steps plus one half: the first
   // overlap falls in the middle of a step, not on its end.
   const double vdt = v * dt, gap = (std::ceil(0.01 / vdt) + 0.5) * vdt;
-  DiscState d;
-  if (sb < 0) {
-    add_disc(d, sa, Da, 20.0, Da / 2 + gap, 0.0, -v);
-  } else {
-    const double Ma = m.species[sa].mass, Mb = m.species[sb].mass;
-    add_disc(d, sa, Da, 20.0 - Da / 2 - gap / 2, 10.0, v * Mb / (Ma + Mb), 0.0);
-    add_disc(d, sb, Db, 20.0 + Db / 2 + gap / 2, 10.0, -v * Ma / (Ma + Mb), 0.0);
-  }
+  const DiscState d = head_on_pair(m, sa, sb, v, gap);
   auto b = box2d(m, d, opt);
   DiscState s;
   Outcome o;
@@ -271,25 +264,18 @@ TEST_P(Box2DNoise, TemperaturePerSpecies) {
   const std::uint64_t chunk = std::uint64_t(std::ceil(3 * tau[1] / m.dt));
   const double spacing = double(chunk) * m.dt;
   const int samples = int(std::ceil(c.samples_tau_b * tau_slow / spacing));
-  double sum[2] = {0, 0}, sum2[2] = {0, 0}, count[2] = {0, 0};
+  EnergyMoments mo;
   DiscState s;
   for (int k = 0; k < samples; ++k) {
     b->advance(chunk);
     b->read_state(s);
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      const int sp = s.species[i];
-      for (double v : {s.vx[i], s.vy[i]}) {
-        const double e = m.species[sp].mass * v * v;
-        sum[sp] += e;
-        sum2[sp] += e * e;
-        count[sp] += 1;
-      }
-    }
+    mo.add(s, m);
   }
+  const double* count = mo.count;
   for (int sp = 0; sp < 2; ++sp) {
     if (count[sp] == 0) continue;
-    const double mean = sum[sp] / count[sp];
-    const double var = sum2[sp] / count[sp] - mean * mean;
+    const double mean = mo.mean(sp);
+    const double var = mo.variance(sp);
     const double rho = std::exp(-2 * spacing / tau[sp]);
     const double independent = count[sp] * (1 - rho) / (1 + rho);
     const double err = std::sqrt(var / independent);

@@ -19,16 +19,7 @@ struct Collision {
 Collision collide(int sa, int sb, double v, double dt) {
   Model m = frictionless(paper_model(dt, false, false));
   const double Da = sa == 0 ? 1.0 : 0.7, Db = sb == 0 ? 1.0 : 0.7;
-  DiscState d;
-  const double gap = 0.01;  // cm between surfaces at the start
-  if (sb < 0) {
-    add_disc(d, sa, Da, 20.0, Da / 2 + gap, 0.0, -v);
-  } else {
-    // Equal and opposite momenta: the centre of mass stays at rest.
-    const double Ma = m.species[sa].mass, Mb = m.species[sb].mass;
-    add_disc(d, sa, Da, 20.0 - Da / 2 - gap / 2, 10.0, v * Mb / (Ma + Mb), 0.0);
-    add_disc(d, sb, Db, 20.0 + Db / 2 + gap / 2, 10.0, -v * Ma / (Ma + Mb), 0.0);
-  }
+  const DiscState d = head_on_pair(m, sa, sb, v, 0.01);  // 0.01 cm between surfaces
   BackendOptions opt;
   auto b = make_reference_backend(m, d, opt);
   DiscState s;

@@ -30,29 +30,19 @@ TEST_P(NoiseTemperature, EquipartitionPerSpecies) {
   auto b = make_reference_backend(m, d, BackendOptions{1, 0.5});
   const double tau_b = m.species[0].mass / m.species[0].drag;
   b->advance(std::uint64_t(5 * tau_b / m.dt));  // equilibrate: 5 tau of the slow species
-  double sum[2] = {0, 0}, sum2[2] = {0, 0};
-  int count[2] = {0, 0};
+  EnergyMoments mo;
   DiscState s;
   for (int sample = 0; sample < 8; ++sample) {
     b->advance(std::uint64_t(tau_b / m.dt));
     b->read_state(s);
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      const int sp = s.species[i];
-      for (double v : {s.vx[i], s.vy[i]}) {
-        const double e = m.species[sp].mass * v * v;
-        sum[sp] += e;
-        sum2[sp] += e * e;
-        ++count[sp];
-      }
-    }
+    mo.add(s, m);
   }
   for (int sp = 0; sp < 2; ++sp) {
-    const double mean = sum[sp] / count[sp];
+    const double mean = mo.mean(sp);
     // Error bar: v^2 of one disc decorrelates as e^{-2t/tau}, so samples tau_b
     // apart are correlated by rho = e^-2 = 0.135 (big), less for small discs:
     // the variance of the mean grows by (1 + rho) / (1 - rho) = 1.31 at most.
-    const double var = sum2[sp] / count[sp] - mean * mean;
-    const double err = std::sqrt(1.31 * var / count[sp]);
+    const double err = std::sqrt(1.31 * mo.variance(sp) / mo.count[sp]);
     const double expect = m.Gamma / m.species[sp].drag;  // 0.714 (big), 0.588 (small) erg
     RecordProperty(sp == 0 ? "kT_big" : "kT_small", std::to_string(mean) + " +- " + std::to_string(err));
     std::printf("measured: species %d: M<v^2> = %.4f +- %.4f erg (Gamma/mu = %.4f, %+.2f%%)\n", sp, mean,
