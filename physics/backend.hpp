@@ -6,6 +6,8 @@
 #include "tray_bath.hpp"
 
 #include <array>
+#include <cstring>
+#include <stdexcept>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -77,7 +79,66 @@ class Backend {
   virtual Diagnostics take_diagnostics() = 0;
   virtual const Model& model() const = 0;
 
+  // Checkpoints: the backend's whole dynamic state (step, positions,
+  // velocities, forces, accumulators, anything the next step reads) as bytes,
+  // and back into a backend created from the same Model and initial state.
+  // What a restored backend reproduces is stated by each backend; the
+  // reference continues bit-identically. restore() throws
+  // std::runtime_error on a blob that does not fit.
+  virtual std::vector<std::uint8_t> save() const = 0;
+  virtual void restore(const std::vector<std::uint8_t>& blob) = 0;
+
   double time() const { return double(step_count()) * model().dt; }
+};
+
+// Little helpers for save()/restore(): raw bytes of trivially copyable
+// values and vectors, read back with a bounds check.
+class BlobWriter {
+ public:
+  template <class T> void put(const T& v) {
+    const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
+    bytes_.insert(bytes_.end(), p, p + sizeof(T));
+  }
+  template <class T> void put(const std::vector<T>& v) {
+    put(std::uint64_t(v.size()));
+    const auto* p = reinterpret_cast<const std::uint8_t*>(v.data());
+    bytes_.insert(bytes_.end(), p, p + sizeof(T) * v.size());
+  }
+  std::vector<std::uint8_t> take() { return std::move(bytes_); }
+
+ private:
+  std::vector<std::uint8_t> bytes_;
+};
+
+class BlobReader {
+ public:
+  explicit BlobReader(const std::vector<std::uint8_t>& b) : b_(b) {}
+  template <class T> void get(T& v) { copy(&v, sizeof(T)); }
+  template <class T> void get(std::vector<T>& v) {
+    std::uint64_t n = 0;
+    get(n);
+    if (n > (b_.size() - pos_) / sizeof(T)) throw std::runtime_error("checkpoint blob: vector longer than the data");
+    v.resize(n);
+    copy(v.data(), sizeof(T) * n);
+  }
+  // Same as get, and the size must equal `n` (a state of another size is refused).
+  template <class T> void get_sized(std::vector<T>& v, std::size_t n) {
+    get(v);
+    if (v.size() != n) throw std::runtime_error("checkpoint blob: holds " + std::to_string(v.size()) +
+                                                " discs, this backend has " + std::to_string(n));
+  }
+  void expect_end() const {
+    if (pos_ != b_.size()) throw std::runtime_error("checkpoint blob: trailing bytes");
+  }
+
+ private:
+  void copy(void* dst, std::size_t n) {
+    if (n > b_.size() - pos_) throw std::runtime_error("checkpoint blob: truncated");
+    if (n) std::memcpy(dst, b_.data() + pos_, n);
+    pos_ += n;
+  }
+  const std::vector<std::uint8_t>& b_;
+  std::size_t pos_ = 0;
 };
 
 struct BackendOptions {

@@ -181,6 +181,14 @@ class Box2DBackend final : public Backend {
     rebuild_fixed_list();
   }
 
+  // Placeholder until the checkpoint work lands (issue #8): refuses clearly.
+  std::vector<std::uint8_t> save() const override {
+    throw std::runtime_error("the box2d backend cannot write checkpoints yet");
+  }
+  void restore(const std::vector<std::uint8_t>&) override {
+    throw std::runtime_error("the box2d backend cannot restore checkpoints yet");
+  }
+
   Diagnostics take_diagnostics() override {
     Diagnostics d;
     d.elapsed = double(step_ - diag_step_) * m_.dt;

@@ -162,6 +162,41 @@ class ReferenceBackend final : public Backend {
     step_ += nsteps;
   }
 
+  // Everything the next step reads. The neighbour list is rebuilt from the
+  // positions of its last build, so it is the same list in the same order.
+  std::vector<std::uint8_t> save() const override {
+    BlobWriter w;
+    w.put(std::uint64_t(x_.size()));
+    w.put(step_); w.put(diag_step_);
+    for (const auto* v : {&x_, &y_, &vx_, &vy_, &fx_, &fy_, &x0_, &y0_, &wall_bottom_, &wall_top_,
+                          &fixed_ix_, &fixed_iy_})
+      w.put(*v);
+    w.put(fixed_);
+    return w.take();
+  }
+
+  // All or nothing: a blob that does not fit leaves the backend as it was.
+  void restore(const std::vector<std::uint8_t>& blob) override {
+    BlobReader r(blob);
+    std::uint64_t n = 0, step = 0, diag_step = 0;
+    r.get(n);
+    if (n != x_.size())
+      throw std::runtime_error("checkpoint blob: holds " + std::to_string(n) + " discs, this backend has " +
+                               std::to_string(x_.size()));
+    r.get(step); r.get(diag_step);
+    std::vector<double> v[12];
+    for (auto& a : v) r.get_sized(a, n);
+    std::vector<std::uint8_t> fixed;
+    r.get_sized(fixed, n);
+    r.expect_end();
+    step_ = step; diag_step_ = diag_step;
+    std::vector<double>* dst[] = {&x_, &y_, &vx_, &vy_, &fx_, &fy_, &x0_, &y0_, &wall_bottom_, &wall_top_,
+                                  &fixed_ix_, &fixed_iy_};
+    for (int k = 0; k < 12; ++k) dst[k]->swap(v[k]);
+    fixed_.swap(fixed);
+    build_list();
+  }
+
   Diagnostics take_diagnostics() override {
     Diagnostics d;
     d.elapsed = double(step_ - diag_step_) * m_.dt;
@@ -258,7 +293,13 @@ class ReferenceBackend final : public Backend {
     }
     x0_.assign(s.x, s.x + n);
     y0_.assign(s.y, s.y + n);
-    nl_.build(s.x, s.y, radius_.data(), n, m_.Lx, m_.Ly, opt_.skin);
+    build_list();
+  }
+
+  // The neighbour list from the positions (x0_, y0_) and the thread ranges.
+  void build_list() {
+    const std::size_t n = x_.size();
+    nl_.build(x0_.data(), y0_.data(), radius_.data(), n, m_.Lx, m_.Ly, opt_.skin);
     // Split the discs among threads so that each gets the same work:
     // neighbour entries plus a constant for the per-disc update.
     split_.assign(std::size_t(threads_) + 1, n);

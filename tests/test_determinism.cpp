@@ -40,5 +40,51 @@ TEST(Determinism, ChunkingDoesNotChangeBits) {
   EXPECT_EQ(state_hash(sa), state_hash(sb));
 }
 
+// A checkpoint taken mid-run and restored into a fresh backend (on another
+// thread count) continues with the same bits as the uninterrupted run:
+// positions, velocities and the wall-force accumulators.
+TEST(Determinism, RestoredCheckpointContinuesBitIdentically) {
+  const Scenario s = load_scenario(std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml", {});
+  const DiscState init = build_initial_state(s);
+  auto whole = make_backend(s, init, 1);
+  whole->advance(3000);
+  const Diagnostics d0 = whole->take_diagnostics();
+  whole->advance(5000);
+  std::vector<std::uint8_t> blob;
+  {
+    auto first = make_backend(s, init, 1);
+    first->advance(3000);
+    (void)first->take_diagnostics();
+    first->advance(2000);
+    blob = first->save();
+  }
+  auto resumed = make_backend(s, init, 2);
+  resumed->restore(blob);
+  EXPECT_EQ(resumed->step_count(), 5000u);
+  resumed->advance(3000);
+  DiscState a, b;
+  whole->read_state(a);
+  resumed->read_state(b);
+  EXPECT_EQ(state_hash(a), state_hash(b));
+  const Diagnostics da = whole->take_diagnostics(), db = resumed->take_diagnostics();
+  EXPECT_EQ(da.wall_force_bottom, db.wall_force_bottom);
+  EXPECT_EQ(da.wall_force_top, db.wall_force_top);
+  EXPECT_GT(d0.elapsed, 0.0);
+}
+
+// A blob from another state size, or a truncated one, is refused.
+TEST(Determinism, RestoreRefusesABlobThatDoesNotFit) {
+  const Scenario s = load_scenario(std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml", {});
+  const DiscState init = build_initial_state(s);
+  auto b = make_backend(s, init, 1);
+  std::vector<std::uint8_t> blob = b->save();
+  blob.resize(blob.size() / 2);
+  EXPECT_THROW(b->restore(blob), std::runtime_error);
+  DiscState fewer = init;
+  fewer.resize(init.size() - 1);
+  auto c = make_backend(s, fewer, 1);
+  EXPECT_THROW(c->restore(b->save()), std::runtime_error);
+}
+
 }  // namespace
 }  // namespace trayseg::test
