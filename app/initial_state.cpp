@@ -61,11 +61,11 @@ double area_fraction(const DiscState& d, int sp, double Lx, double Ly) {
   return a / (Lx * Ly);
 }
 
-DiscState build_initial_state(const Scenario& s) {
-  if (s.init_kind == "file") return from_file(s);
+namespace {
+// Diameters, species and bands of the scenario's discs, in a packing request.
+PackingRequest packing_request(const Scenario& s, DiscState& d) {
   const std::int64_t nb = species_count(s.big, s.Lx, s.Ly);
   const std::int64_t ns = species_count(s.small, s.Lx, s.Ly);
-  DiscState d;
   d.resize(std::size_t(nb + ns));
   const CounterRng rng(s.seed);
   PackingRequest rq;
@@ -88,15 +88,53 @@ DiscState build_initial_state(const Scenario& s) {
       rq.yhi.push_back(s.Ly);
     }
   }
+  return rq;
+}
+
+void place(const Scenario& s, const PackingRequest& rq, DiscState& d) {
   const PackingResult res = pack_discs(rq);
   if (!res.ok)
     throw ScenarioError(s.source + ": keys 'species.*.area_fraction': cannot pack " +
                         std::to_string(d.size()) + " discs without overlap (" + res.message + ")" +
-                        (s.init_max_overlap > 0 ? std::string()
-                                                : "; init.max_overlap > 0 (e.g. 0.02) accepts a "
-                                                  "compressed start with small overlaps"));
+                        (s.init_max_overlap > 0 || !rq.fixed.empty()
+                             ? std::string()
+                             : "; init.max_overlap > 0 (e.g. 0.02) accepts a "
+                               "compressed start with small overlaps"));
   d.x = res.x;
   d.y = res.y;
+}
+}  // namespace
+
+DiscState build_initial_state(const Scenario& s) {
+  if (s.init_kind == "file") return from_file(s);
+  DiscState d;
+  const PackingRequest rq = packing_request(s, d);
+  place(s, rq, d);
+  return d;
+}
+
+DiscState build_fixed_pair_state(const Scenario& s, double gap) {
+  if (species_count(s.big, s.Lx, s.Ly) != 2)
+    throw ScenarioError(s.source + ": key 'species.big.count': the fixed-pair scene needs exactly 2 big discs");
+  if (s.init_kind != "mixed")
+    throw ScenarioError(s.source + ": key 'init.kind' = \"" + s.init_kind +
+                        "\": the fixed-pair scene places its discs itself; use \"mixed\"");
+  DiscState d;
+  PackingRequest rq = packing_request(s, d);
+  const double half = 0.5 * (0.5 * (d.diameter[0] + d.diameter[1]) + gap);  // centre to midpoint (cm)
+  if (!(gap >= 0) || 2 * half + d.diameter[0] > s.Lx / 2)
+    throw ScenarioError(s.source + ": gap " + std::to_string(gap) + " cm: must be >= 0 and leave the pair "
+                        "shorter than half the tray (" + std::to_string(s.Lx / 2) + " cm)");
+  rq.fixed.assign(d.size(), 0);
+  rq.x_fixed.assign(d.size(), 0);
+  rq.y_fixed.assign(d.size(), 0);
+  for (int k = 0; k < 2; ++k) {
+    rq.fixed[k] = 1;
+    rq.x_fixed[k] = 0.5 * s.Lx + (k == 0 ? -half : half);
+    rq.y_fixed[k] = 0.5 * s.Ly;
+    d.fixed[k] = 1;
+  }
+  place(s, rq, d);
   return d;
 }
 

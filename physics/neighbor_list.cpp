@@ -68,4 +68,19 @@ void NeighborList::build(const double* x, const double* y, const double* radius,
   }
 }
 
+void NeighborList::sort_lists(const std::uint32_t* key) {
+  const std::size_t n = offsets_.empty() ? 0 : offsets_.size() - 1;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::uint32_t* b = neighbors_.data() + offsets_[i];
+    std::uint32_t* e = neighbors_.data() + offsets_[i + 1];
+    // Insertion sort: lists hold about ten entries.
+    for (std::uint32_t* p = b + 1; p < e; ++p) {
+      const std::uint32_t v = *p;
+      std::uint32_t* q = p;
+      while (q > b && key[*(q - 1)] > key[v]) { *q = *(q - 1); --q; }
+      *q = v;
+    }
+  }
+}
+
 }  // namespace trayseg

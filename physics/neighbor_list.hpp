@@ -18,6 +18,10 @@ class NeighborList {
   void build(const double* x, const double* y, const double* radius, std::size_t n, double Lx,
              double Ly, double skin);
 
+  // Order every disc's list by key[j] (ascending), so that a sum over the
+  // list has an order that does not depend on how discs are numbered.
+  void sort_lists(const std::uint32_t* key);
+
   const std::uint32_t* begin(std::size_t i) const { return neighbors_.data() + offsets_[i]; }
   const std::uint32_t* end(std::size_t i) const { return neighbors_.data() + offsets_[i + 1]; }
   std::size_t pair_entries() const { return neighbors_.size(); }

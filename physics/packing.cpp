@@ -20,6 +20,8 @@ struct Packer {
   NeighborList nl;
   double skin;
 
+  bool held(std::size_t i) const { return !rq.fixed.empty() && rq.fixed[i]; }
+
   explicit Packer(const PackingRequest& q) : rq(q), n(q.diameter.size()) {
     x.resize(n); y.resize(n); vx.assign(n, 0); vy.assign(n, 0); fx.resize(n); fy.resize(n);
     r.resize(n); r_true.resize(n);
@@ -56,6 +58,7 @@ struct Packer {
       double f_x = 0, f_y = 0;
       for (const std::uint32_t* p = nl.begin(i); p != nl.end(i); ++p) {
         const std::uint32_t j = *p;
+        if (held(i) && held(j)) continue;  // their gap is the caller's
         const double dx = minimum_image(x[i] - x[j], rq.Lx), dy = y[i] - y[j];
         const double rc = r[i] + r[j], r2 = dx * dx + dy * dy;
         if (r2 >= rc * rc) continue;
@@ -66,6 +69,7 @@ struct Packer {
         else { f_x += ov; }
       }
       const double lo = rq.ylo[i] + r[i], hi = rq.yhi[i] - r[i];
+      if (held(i)) { fx[i] = fy[i] = 0; continue; }
       if (y[i] < lo) { f_y += lo - y[i]; worst = std::max(worst, (lo - y[i]) / (2 * r[i])); }
       if (y[i] > hi) { f_y -= y[i] - hi; worst = std::max(worst, (y[i] - hi) / (2 * r[i])); }
       fx[i] = f_x; fy[i] = f_y;
@@ -104,6 +108,7 @@ struct Packer {
       }
       // Semi-implicit Euler with a cap on the step length (a fraction of the skin).
       for (std::size_t i = 0; i < n; ++i) {
+        if (held(i)) { vx[i] = vy[i] = 0; continue; }
         vx[i] += dt * fx[i]; vy[i] += dt * fy[i];
         double sx = dt * vx[i], sy = dt * vy[i];
         const double s2 = sx * sx + sy * sy, cap = 0.2 * skin;
@@ -514,6 +519,10 @@ PackingResult pack_discs(const PackingRequest& rq) {
   Packer p(rq);
   const std::size_t n = p.n;
   if (n == 0) { res.ok = true; return res; }
+  if (!rq.fixed.empty() && (rq.fixed.size() != n || rq.x_fixed.size() != n || rq.y_fixed.size() != n)) {
+    res.message = "fixed, x_fixed and y_fixed must have one entry per disc";
+    return res;
+  }
   const CounterRng rng(rq.seed);
   constexpr double kPi = 3.14159265358979323846;
   double area = 0, area_true = 0;
@@ -535,10 +544,11 @@ PackingResult pack_discs(const PackingRequest& rq) {
       p.x[i] = u.x * rq.Lx;
       const double lo = rq.ylo[i] + rr, hi = rq.yhi[i] - rr;
       p.y[i] = hi > lo ? lo + u.y * (hi - lo) : 0.5 * (rq.ylo[i] + rq.yhi[i]);
+      if (p.held(i)) { p.x[i] = rq.x_fixed[i]; p.y[i] = rq.y_fixed[i]; }
     }
     const double tol_grow = 0.02;  // overlap / D tolerated while growing
     while (true) {
-      for (std::size_t i = 0; i < n; ++i) p.r[i] = s * p.r_true[i];
+      for (std::size_t i = 0; i < n; ++i) p.r[i] = p.held(i) ? p.r_true[i] : s * p.r_true[i];
       p.rebuild();
       const bool last = s >= 1.0;
       if (!p.relax(last ? 0.0 : tol_grow, last ? 200000 : 20000, res.iterations)) break;
@@ -548,6 +558,14 @@ PackingResult pack_discs(const PackingRequest& rq) {
   }
   // Stage 2 (denser, or if stage 1 jammed): hard-disc growth by event-driven
   // molecular dynamics with swap moves, from a new random start.
+  const bool any_held = std::any_of(rq.fixed.begin(), rq.fixed.end(), [](std::uint8_t f) { return f != 0; });
+  if (!packed && any_held) {
+    res.message = "with discs held in place only area fractions up to " + std::to_string(kSoftStageLimit) +
+                  " can be packed, and this packing jammed";
+    res.x = p.x;
+    res.y = p.y;
+    return res;
+  }
   if (!packed) {
     EventPacker ep(rq, p.r_true);
     const EventPacker::Outcome o = ep.run(phi, rng);

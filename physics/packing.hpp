@@ -63,6 +63,11 @@ struct PackingRequest {
   // the spring-dashpot dynamics then pushes the overlaps apart in a few
   // contact times. The only way to a mixed state above ~0.86 (see above).
   double max_overlap = 0;
+  // Discs held in place, e.g. the depletion scene's pair: they keep their
+  // true size and centre while the others grow and move around them. Only
+  // the soft stage handles them (total area fraction up to 0.80).
+  std::vector<std::uint8_t> fixed;   // empty, or one entry per disc: 1 = held
+  std::vector<double> x_fixed, y_fixed;  // centres of the held discs (cm); others' entries unused
 };
 
 struct PackingResult {

@@ -18,6 +18,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <numeric>
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
@@ -60,6 +61,8 @@ class ReferenceBackend final : public Backend {
     if (opt.threads < 1) throw std::invalid_argument("threads must be >= 1");
     const std::size_t n = init.size();
     threads_ = std::max(1, std::min<int>(opt.threads, int(n / 64) + 1));
+    share_.assign(std::size_t(threads_), 1.0 / threads_);
+    busy_.resize(std::size_t(threads_));
     x_ = init.x; y_ = init.y; vx_ = init.vx; vy_ = init.vy;
     xn_ = x_; yn_ = y_; vxn_ = vx_; vyn_ = vy_;
     species_ = init.species; fixed_ = init.fixed;
@@ -71,6 +74,8 @@ class ReferenceBackend final : public Backend {
     fx_.assign(n, 0); fy_.assign(n, 0);
     wall_bottom_.assign(n, 0); wall_top_.assign(n, 0);
     fixed_ix_.assign(n, 0); fixed_iy_.assign(n, 0);
+    id_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) id_[i] = std::uint32_t(i);
     for (int a = 0; a < kSpeciesCount; ++a) {
       inv_mass_[a] = 1.0 / m.species[a].mass;
       wall_gm_[a] = m.wall(a).gamma_meff;
@@ -84,8 +89,9 @@ class ReferenceBackend final : public Backend {
   std::uint64_t step_count() const override { return step_; }
   const Model& model() const override { return m_; }
 
-  void set_fixed(std::size_t i, bool f) override {
-    fixed_.at(i) = f ? 1 : 0;
+  void set_fixed(std::size_t disc, bool f) override {
+    const std::size_t i = slot_.at(disc);
+    fixed_[i] = f ? 1 : 0;
     if (f) vx_[i] = vy_[i] = 0;
   }
 
@@ -96,13 +102,14 @@ class ReferenceBackend final : public Backend {
       double xi = std::fmod(x_[i], m_.Lx);
       if (xi < 0) xi += m_.Lx;
       if (xi >= m_.Lx) xi -= m_.Lx;
-      out.x[i] = xi;
-      out.y[i] = y_[i];
-      out.vx[i] = vx_[i];
-      out.vy[i] = vy_[i];
-      out.diameter[i] = 2.0 * radius_[i];
-      out.species[i] = species_[i];
-      out.fixed[i] = fixed_[i];
+      const std::size_t k = id_[i];  // the caller's numbering
+      out.x[k] = xi;
+      out.y[k] = y_[i];
+      out.vx[k] = vx_[i];
+      out.vy[k] = vy_[i];
+      out.diameter[k] = 2.0 * radius_[i];
+      out.species[k] = species_[i];
+      out.fixed[k] = fixed_[i];
     }
   }
 
@@ -125,31 +132,38 @@ class ReferenceBackend final : public Backend {
       }
       final_kick(0, n, in);
     } else {
-      // One parallel region for the whole block; each thread owns a fixed
-      // range of discs.
+      // One parallel region for the whole block; each thread owns a range
+      // of discs, which changes only at a neighbour-list rebuild.
       std::vector<double> thread_max(std::size_t(nthreads) * 16, 0.0);  // [parity][thread], padded
       SpinBarrier barrier(nthreads);
       omp_set_dynamic(0);
 #pragma omp parallel num_threads(nthreads)
       {
         const std::size_t t = std::size_t(omp_get_thread_num());
-        // Each thread's range of discs, balanced by neighbour-list length; it
-        // changes only at a rebuild, between the moves and the forces of a step.
         std::size_t lo = split_[t], hi = split_[t + 1];
         View in = a, out = b;
+        Busy& busy = busy_[t];
         for (std::uint64_t s = 0; s < nsteps; ++s) {
           double* mx = thread_max.data() + (s & 1) * std::size_t(nthreads) * 8;
+          const std::uint64_t c0 = __rdtsc();
           mx[t * 8] = first_half(lo, hi, step_ + s, s > 0, in, out);
+          busy.cycles += __rdtsc() - c0;
           barrier.wait();
           double all = 0;
           for (int k = 0; k < nthreads; ++k) all = std::max(all, mx[std::size_t(k) * 8]);
           if (all > rebuild_trigger()) {
-            if (t == 0) rebuild(out);
+            if (t == 0) {
+              rebalance();
+              rebuild(out);
+            }
             barrier.wait();
             lo = split_[t];
             hi = split_[t + 1];
           }
+          const std::uint64_t c1 = __rdtsc();
           forces(lo, hi, out);
+          busy.cycles += __rdtsc() - c1;
+          ++busy.steps;
           std::swap(in, out);
         }
 #pragma omp barrier
@@ -169,9 +183,11 @@ class ReferenceBackend final : public Backend {
     w.put(std::uint64_t(x_.size()));
     w.put(step_); w.put(diag_step_);
     for (const auto* v : {&x_, &y_, &vx_, &vy_, &fx_, &fy_, &x0_, &y0_, &wall_bottom_, &wall_top_,
-                          &fixed_ix_, &fixed_iy_})
+                          &fixed_ix_, &fixed_iy_, &radius_})
       w.put(*v);
     w.put(fixed_);
+    w.put(species_);
+    w.put(id_);
     return w.take();
   }
 
@@ -184,16 +200,27 @@ class ReferenceBackend final : public Backend {
       throw std::runtime_error("checkpoint blob: holds " + std::to_string(n) + " discs, this backend has " +
                                std::to_string(x_.size()));
     r.get(step); r.get(diag_step);
-    std::vector<double> v[12];
+    std::vector<double> v[13];
     for (auto& a : v) r.get_sized(a, n);
-    std::vector<std::uint8_t> fixed;
+    std::vector<std::uint8_t> fixed, species;
+    std::vector<std::uint32_t> id;
     r.get_sized(fixed, n);
+    r.get_sized(species, n);
+    r.get_sized(id, n);
     r.expect_end();
+    {  // id must be a permutation of 0 .. n-1
+      std::vector<std::uint8_t> seen(n, 0);
+      for (std::uint32_t k : id)
+        if (k >= n || seen[k]++) throw std::runtime_error("checkpoint blob: bad disc numbering");
+    }
     step_ = step; diag_step_ = diag_step;
     std::vector<double>* dst[] = {&x_, &y_, &vx_, &vy_, &fx_, &fy_, &x0_, &y0_, &wall_bottom_, &wall_top_,
-                                  &fixed_ix_, &fixed_iy_};
-    for (int k = 0; k < 12; ++k) dst[k]->swap(v[k]);
+                                  &fixed_ix_, &fixed_iy_, &radius_};
+    for (int k = 0; k < 13; ++k) dst[k]->swap(v[k]);
     fixed_.swap(fixed);
+    species_.swap(species);
+    id_.swap(id);
+    xn_ = x_; yn_ = y_; vxn_ = vx_; vyn_ = vy_;
     build_list();
   }
 
@@ -201,12 +228,13 @@ class ReferenceBackend final : public Backend {
     Diagnostics d;
     d.elapsed = double(step_ - diag_step_) * m_.dt;
     double bottom = 0, top = 0;
-    for (std::size_t i = 0; i < x_.size(); ++i) {
+    for (std::size_t k = 0; k < x_.size(); ++k) {  // in the caller's numbering: sums in a fixed order
+      const std::size_t i = slot_[k];
       bottom += wall_bottom_[i];
       top += wall_top_[i];
       wall_bottom_[i] = wall_top_[i] = 0;
       if (fixed_[i]) {
-        d.fixed_index.push_back(std::uint32_t(i));
+        d.fixed_index.push_back(std::uint32_t(k));
         d.fixed_force_x.push_back(d.elapsed > 0 ? fixed_ix_[i] / d.elapsed : fx_[i]);
         d.fixed_force_y.push_back(d.elapsed > 0 ? fixed_iy_[i] / d.elapsed : fy_[i]);
       }
@@ -255,7 +283,7 @@ class ReferenceBackend final : public Backend {
       vx += hdt * ax;
       vy += hdt * ay;
       double x = in.x[i] + hdt * vx, y = in.y[i] + hdt * vy;
-      bath_.apply(k, sp, std::uint32_t(i), step, vx, vy);
+      bath_.apply(k, sp, id_[i], step, vx, vy);
       x += hdt * vx;
       y += hdt * vy;
       out.x[i] = x; out.y[i] = y; out.vx[i] = vx; out.vy[i] = vy;
@@ -291,26 +319,100 @@ class ReferenceBackend final : public Backend {
         if (x < 0) x += m_.Lx;
       }
     }
+    sort_spatially(s);
     x0_.assign(s.x, s.x + n);
     y0_.assign(s.y, s.y + n);
     build_list();
+  }
+
+  // Renumber the discs internally in columns along x (then rows along y),
+  // so that a thread's range of discs is a band of the tray and the discs it
+  // reads are mostly its own: the other core's cache lines are touched only
+  // at the band's edges. Ties keep the caller's numbering, so the order is a
+  // function of the positions alone. Nothing in the results depends on the
+  // numbering: noise is keyed by the caller's number, neighbour lists are
+  // summed in that number's order, and diagnostics are summed in it too.
+  void sort_spatially(View s) {
+    const std::size_t n = x_.size();
+    const double w = 1.0;  // column and row width (cm)
+    const int ncy = std::max(1, int(std::ceil(m_.Ly / w)) + 2);
+    std::vector<std::uint64_t> key(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const int cx = int(s.x[i] / w);
+      const int cy = std::min(ncy - 1, std::max(0, int(s.y[i] / w) + 1));
+      key[i] = ((std::uint64_t(cx) * std::uint64_t(ncy) + std::uint64_t(cy)) << 32) | id_[i];
+    }
+    std::vector<std::uint32_t> order(n);
+    for (std::size_t i = 0; i < n; ++i) order[i] = std::uint32_t(i);
+    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+    std::vector<double> tmp(n);
+    auto permute = [&](double* a) {
+      for (std::size_t k = 0; k < n; ++k) tmp[k] = a[order[k]];
+      std::copy(tmp.begin(), tmp.end(), a);
+    };
+    for (double* a : {s.x, s.y, s.vx, s.vy, fx_.data(), fy_.data(), radius_.data(), wall_bottom_.data(),
+                      wall_top_.data(), fixed_ix_.data(), fixed_iy_.data()})
+      permute(a);
+    auto permute_small = [&](auto& a) {
+      auto copy = a;
+      for (std::size_t k = 0; k < n; ++k) a[k] = copy[order[k]];
+    };
+    permute_small(species_);
+    permute_small(fixed_);
+    permute_small(id_);
   }
 
   // The neighbour list from the positions (x0_, y0_) and the thread ranges.
   void build_list() {
     const std::size_t n = x_.size();
     nl_.build(x0_.data(), y0_.data(), radius_.data(), n, m_.Lx, m_.Ly, opt_.skin);
-    // Split the discs among threads so that each gets the same work:
-    // neighbour entries plus a constant for the per-disc update.
+    nl_.sort_lists(id_.data());
+    slot_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) slot_[id_[i]] = std::uint32_t(i);
+    // Split the discs among threads so that thread t gets the fraction
+    // share_[t] of the work: neighbour entries plus a constant for the
+    // per-disc update.
     split_.assign(std::size_t(threads_) + 1, n);
     split_[0] = 0;
-    const double total = double(nl_.pair_entries()) + 4.0 * double(n);
-    double acc = 0;
+    const double total = double(nl_.pair_entries()) + kDiscWork * double(n);
+    double acc = 0, target = total * share_[0];
     int next = 1;
     for (std::size_t i = 0; i < n && next < threads_; ++i) {
-      acc += double(nl_.end(i) - nl_.begin(i)) + 4.0;
-      if (acc >= total * next / threads_) split_[std::size_t(next++)] = i + 1;
+      acc += double(nl_.end(i) - nl_.begin(i)) + kDiscWork;
+      if (acc >= target) {
+        split_[std::size_t(next)] = i + 1;
+        target += total * share_[std::size_t(next++)];
+      }
     }
+    range_work_.assign(std::size_t(threads_), 0.0);
+    for (int t = 0; t < threads_; ++t)
+      for (std::size_t i = split_[t]; i < split_[t + 1]; ++i)
+        range_work_[t] += double(nl_.end(i) - nl_.begin(i)) + kDiscWork;
+  }
+
+  // Dynamic load balance, in the manner of LAMMPS's `fix balance ... weight
+  // time`: each thread's speed (work per cycle since the last split) sets
+  // its share of the next split. On a shared machine one core is often
+  // slower than the other; a fixed split would then make the fast thread wait.
+  // The split never changes the results: every disc's update and force are
+  // computed whole by one thread, in an order fixed by disc numbers.
+  void rebalance() {
+    const std::size_t nt = std::size_t(threads_);
+    std::vector<double> speed(nt, 0.0);
+    double sum = 0;
+    for (std::size_t t = 0; t < nt; ++t) {
+      const Busy& b = busy_[t];
+      if (b.steps == 0 || b.cycles == 0 || range_work_[t] <= 0) return;  // nothing measured yet
+      speed[t] = range_work_[t] * double(b.steps) / double(b.cycles);
+      sum += speed[t];
+    }
+    for (std::size_t t = 0; t < nt; ++t) {
+      // Half-way to the measured shares, and no thread below a quarter of an even share.
+      share_[t] = std::max(0.25 / double(nt), 0.5 * share_[t] + 0.5 * speed[t] / sum);
+      busy_[t] = Busy{};
+    }
+    const double total = std::accumulate(share_.begin(), share_.end(), 0.0);
+    for (double& f : share_) f /= total;
   }
 
   void compute_forces_serial() {
@@ -388,12 +490,22 @@ class ReferenceBackend final : public Backend {
   std::vector<double> fx_, fy_, radius_, x0_, y0_;
   std::vector<double> wall_bottom_, wall_top_, fixed_ix_, fixed_iy_;  // impulses (dyn s)
   std::vector<std::uint8_t> species_, fixed_;
+  std::vector<std::uint32_t> id_;    // internal index -> the caller's disc number
+  std::vector<std::uint32_t> slot_;  // the caller's disc number -> internal index
   double inv_mass_[kSpeciesCount];        // 1/M (1/g)
   double pair_gm_[kSpeciesCount][kSpeciesCount];  // gamma_n m_eff (g/s)
   double wall_gm_[kSpeciesCount];         // same against a wall or fixed disc (g/s)
   NeighborList nl_;
   int threads_ = 1;                  // worker threads actually used
   std::vector<std::size_t> split_;   // thread t owns discs [split_[t], split_[t+1])
+  static constexpr double kDiscWork = 4.0;  // cost of a disc's own update, in neighbour entries (1)
+  std::vector<double> share_;        // fraction of the work each thread gets (1)
+  std::vector<double> range_work_;   // work of each thread's range per step (neighbour entries)
+  struct alignas(64) Busy {          // one cache line per thread
+    std::uint64_t cycles = 0;        // time stamp counter cycles spent working since the last split
+    std::uint64_t steps = 0;
+  };
+  std::vector<Busy> busy_;
   std::uint64_t step_ = 0, diag_step_ = 0;
 };
 

@@ -1,5 +1,6 @@
-// Initial states: overlap-free up to total area fraction 0.88, reproducible
-// from the seed, with the right counts and (for "layers") the right halves.
+// Initial states: overlap-free up to total area fraction ~0.86 (0.88 only as a
+// compressed start, see physics/packing.hpp), reproducible from the seed,
+// with the right counts and (for "layers") the right halves.
 // Mixed states must stay mixed on the scale of the tray, also where the big
 // discs crystallise (above 0.84, see physics/packing.hpp).
 #include "dump.hpp"
@@ -147,6 +148,35 @@ TEST(Packing, GlassPointNeedsACompressedStart) {
   EXPECT_NEAR(area_fraction(a, 0, s.Lx, s.Ly) + area_fraction(a, 1, s.Lx, s.Ly), 0.88, 0.01);
   EXPECT_GT(worst_cell_share(a, 0, s.Lx, s.Ly), 0.0);
   EXPECT_GT(worst_cell_share(a, 1, s.Lx, s.Ly), 0.0);
+}
+
+// The depletion scene: two big discs held at a given surface gap in a bath of
+// small discs at area fraction 0.6, packed around them without overlap.
+TEST(Packing, FixedPairIsHeldAtItsGapInAnOverlapFreeBath) {
+  const Scenario s = parse_scenario(
+      "[tray]\nLx = 16\nLy = 12\n[species.big]\ncount = 2\n[species.small]\narea_fraction = 0.6\n",
+      "pair.toml", {});
+  for (double gap : {0.0, 0.35, 1.4}) {
+    const DiscState d = build_fixed_pair_state(s, gap);
+    ASSERT_EQ(d.size(), 2u + 291u);  // N_s = round(0.6 * 4 * 16 * 12 / (pi * 0.49 * 1.0289))
+    EXPECT_EQ(d.fixed[0], 1);
+    EXPECT_EQ(d.fixed[1], 1);
+    EXPECT_EQ(d.fixed[2], 0);
+    EXPECT_NEAR(d.x[1] - d.x[0] - 1.0, gap, 1e-12);
+    EXPECT_DOUBLE_EQ(d.y[0], 6.0);
+    EXPECT_NEAR(0.5 * (d.x[0] + d.x[1]), 8.0, 1e-12);
+    // Overlap-free apart from the pair itself (touching at gap 0).
+    DiscState bath = d;
+    bath.x.erase(bath.x.begin()); bath.y.erase(bath.y.begin()); bath.diameter.erase(bath.diameter.begin());
+    EXPECT_LT(worst_overlap(bath, s.Lx, s.Ly), 0.0) << "gap " << gap;
+    bath = d;
+    bath.x.erase(bath.x.begin() + 1); bath.y.erase(bath.y.begin() + 1); bath.diameter.erase(bath.diameter.begin() + 1);
+    EXPECT_LT(worst_overlap(bath, s.Lx, s.Ly), 0.0) << "gap " << gap;
+  }
+  EXPECT_THROW(build_fixed_pair_state(s, -0.1), ScenarioError);
+  const Scenario three = parse_scenario("[species.big]\ncount = 3\n[species.small]\narea_fraction = 0.6\n",
+                                        "three.toml", {});
+  EXPECT_THROW(build_fixed_pair_state(three, 0.5), ScenarioError);
 }
 
 TEST(Packing, LayersKeepSpeciesInTheirHalves) {
