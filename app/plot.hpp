@@ -1,0 +1,19 @@
+// Figures through gnuplot (Debian's gnuplot-nox, installed by .ci/setup).
+// Each figure's script stays beside its PNG and reads the CSV the command
+// wrote, so a user can restyle and redraw it with `gnuplot NAME.gp`.
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+namespace trayseg {
+
+struct PlotResult {
+  bool ok = false;
+  std::string message;  // why not, if not
+};
+
+// Writes `script` to dir/name.gp and runs gnuplot on it inside dir.
+PlotResult gnuplot_figure(const std::filesystem::path& dir, const std::string& name, const std::string& script);
+
+}  // namespace trayseg
