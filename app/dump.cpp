@@ -32,6 +32,16 @@ namespace {
   throw std::runtime_error(path + ":" + std::to_string(line) + ": " + what);
 }
 
+// A whole line as one number, or a refusal naming the file and line.
+template <class T> T parse_number(const std::string& path, std::size_t line, const std::string& text,
+                                  const char* what) {
+  std::istringstream is(text);
+  T v{};
+  std::string rest;
+  if (!(is >> v) || (is >> rest)) bad(path, line, std::string(what) + " must be a number, got '" + text.substr(0, 40) + "'");
+  return v;
+}
+
 }  // namespace
 
 std::vector<DumpFrame> read_dump(const std::string& path) {
@@ -43,6 +53,10 @@ std::vector<DumpFrame> read_dump(const std::string& path) {
   DumpFrame cur;
   cur.time = std::numeric_limits<double>::quiet_NaN();
   bool have_step = false;
+  double xlo = 0, ylo = 0;   // box corner of the current frame (cm)
+  bool x_periodic = true;    // "pp" along x
+  bool have_count = false, have_box = false;  // this frame's NUMBER OF ATOMS and BOX BOUNDS seen
+  std::size_t count = 0;                      // this frame's atoms
   auto next = [&](const char* what) {
     if (!std::getline(in, line)) bad(path, ln, std::string("file ends before ") + what);
     ++ln;
@@ -51,24 +65,46 @@ std::vector<DumpFrame> read_dump(const std::string& path) {
   while (std::getline(in, line)) {
     ++ln;
     if (line.empty()) continue;
-    if (line == "ITEM: TIME") {
-      cur.time = std::stod(next("the time"));
+    if (line == "ITEM: UNITS") {
+      // LAMMPS's dump_modify units yes: once, before the first frame.
+      std::string u;
+      std::istringstream(next("the unit style")) >> u;
+      if (u != "cgs")
+        bad(path, ln, "ITEM: UNITS is '" + u + "'; trayseg reads cgs dumps only (cm, g, s)");
+    } else if (line == "ITEM: TIME") {
+      cur.time = parse_number<double>(path, ln + 1, next("the time"), "the time");
     } else if (line == "ITEM: TIMESTEP") {
-      cur.step = std::stoull(next("the time step"));
+      const long long st = parse_number<long long>(path, ln + 1, next("the time step"), "the time step");
+      if (st < 0) bad(path, ln, "the time step must be >= 0");
+      cur.step = std::uint64_t(st);
       have_step = true;
     } else if (line == "ITEM: NUMBER OF ATOMS") {
-      const long long n = std::stoll(next("the number of atoms"));
+      const long long n = parse_number<long long>(path, ln + 1, next("the number of atoms"), "the number of atoms");
       if (n < 0 || n > 100000000) bad(path, ln, "implausible number of atoms " + std::to_string(n));
-      cur.discs.resize(std::size_t(n));
+      count = std::size_t(n);  // the discs are allocated as their lines are read
+      have_count = true;
     } else if (line.rfind("ITEM: BOX BOUNDS", 0) == 0) {
-      double lo, hi;
-      std::istringstream(next("the x bounds")) >> lo >> hi;
-      cur.Lx = hi - lo;
-      std::istringstream(next("the y bounds")) >> lo >> hi;
-      cur.Ly = hi - lo;
+      // "ITEM: BOX BOUNDS pp ff pp": the first flag pair tells whether x is periodic.
+      std::istringstream fs(line.substr(16));
+      std::vector<std::string> flags;
+      for (std::string f; fs >> f;) flags.push_back(f);
+      if (flags.size() > 3) bad(path, ln, "a triclinic box (" + line.substr(17) + ") is not a tray");
+      x_periodic = flags.empty() || flags[0] == "pp";
+      auto bounds = [&](const char* what, double& lo, double& hi) {
+        std::istringstream bs(next(what));
+        if (!(bs >> lo >> hi) || !(hi > lo)) bad(path, ln, std::string("expected lo < hi for ") + what);
+      };
+      double hi;
+      bounds("the x bounds", xlo, hi);
+      cur.Lx = hi - xlo;
+      bounds("the y bounds", ylo, hi);
+      cur.Ly = hi - ylo;
       next("the z bounds");
+      have_box = true;
     } else if (line.rfind("ITEM: ATOMS", 0) == 0) {
       if (!have_step) bad(path, ln, "ITEM: ATOMS before ITEM: TIMESTEP");
+      if (!have_count) bad(path, ln, "ITEM: ATOMS before ITEM: NUMBER OF ATOMS");
+      if (!have_box) bad(path, ln, "ITEM: ATOMS before ITEM: BOX BOUNDS");
       std::istringstream hs(line.substr(11));
       std::map<std::string, int> col;
       std::string name;
@@ -76,11 +112,18 @@ std::vector<DumpFrame> read_dump(const std::string& path) {
       while (hs >> name) col[name] = ncol++;
       for (const char* need : {"id", "type", "radius", "x", "y"})
         if (!col.count(need)) bad(path, ln, std::string("ITEM: ATOMS lacks column '") + need + "'");
-      const std::size_t n = cur.discs.size();
+      const std::size_t n = count;
       std::vector<double> v(static_cast<std::size_t>(ncol));
+      // Lines first, then the discs: a header that announces more atoms
+      // than the file holds fails at its end without a huge allocation.
+      std::vector<std::string> lines;
+      for (std::size_t k = 0; k < n; ++k) lines.push_back(next("all atoms are listed"));
+      cur.discs.resize(n);
       std::vector<char> seen(n, 0);
+      const std::size_t first_line = ln + 1 - n;
       for (std::size_t k = 0; k < n; ++k) {
-        std::istringstream ls(next("all atoms are listed"));
+        const std::size_t ln = first_line + k;  // shadows: messages name the atom's line
+        std::istringstream ls(lines[k]);
         for (int c = 0; c < ncol; ++c)
           if (!(ls >> v[std::size_t(c)])) bad(path, ln, "expected " + std::to_string(ncol) + " numbers");
         const double id = v[std::size_t(col["id"])];
@@ -95,8 +138,17 @@ std::vector<DumpFrame> read_dump(const std::string& path) {
         auto& d = cur.discs;
         d.species[i] = std::uint8_t(type - 1);
         d.diameter[i] = 2 * r;
-        d.x[i] = v[std::size_t(col["x"])];
-        d.y[i] = v[std::size_t(col["y"])];
+        // Positions relative to the box corner (0 for trayseg's own dumps);
+        // LAMMPS wraps periodic coordinates only when it rebuilds its
+        // neighbour lists, so x may lie slightly outside the box: wrap it.
+        double x = v[std::size_t(col["x"])] - xlo;
+        if (x_periodic && cur.Lx > 0 && (x < 0 || x >= cur.Lx)) {
+          x = std::fmod(x, cur.Lx);
+          if (x < 0) x += cur.Lx;
+          if (x >= cur.Lx) x -= cur.Lx;
+        }
+        d.x[i] = x;
+        d.y[i] = v[std::size_t(col["y"])] - ylo;
         d.vx[i] = col.count("vx") ? v[std::size_t(col["vx"])] : 0.0;
         d.vy[i] = col.count("vy") ? v[std::size_t(col["vy"])] : 0.0;
         d.fixed[i] = 0;
@@ -106,7 +158,7 @@ std::vector<DumpFrame> read_dump(const std::string& path) {
       frames.push_back(cur);
       cur = DumpFrame{};
       cur.time = std::numeric_limits<double>::quiet_NaN();
-      have_step = false;
+      have_step = have_count = have_box = false;
     } else {
       bad(path, ln, "unexpected line '" + line.substr(0, 60) + "'");
     }

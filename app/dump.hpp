@@ -23,6 +23,11 @@ void write_dump_frame(std::ostream& out, double time, std::uint64_t step, double
                       const DiscState& s);
 
 // Reads every frame; throws std::runtime_error naming the file and line.
+// Also reads LAMMPS's own dumps (dump custom, as export-lammps writes them):
+// columns found by name from the ITEM: ATOMS header (id, type, radius, x, y
+// required; vx, vy optional; others ignored), ITEM: TIME optional, an
+// ITEM: UNITS line must say cgs; positions are taken relative to the box's
+// lower corner and x, when periodic ("pp"), wrapped into [0, Lx).
 std::vector<DumpFrame> read_dump(const std::string& path);
 
 }  // namespace trayseg
