@@ -28,6 +28,12 @@ add_subdirectory(physics)
 add_subdirectory(render)
 add_subdirectory(app)
 
+# libFuzzer targets (clang only; the "fuzz" preset): tests/fuzz/CMakeLists.txt.
+option(TRAYSEG_FUZZ "build the fuzz targets of tests/fuzz (needs clang)" OFF)
+if(TRAYSEG_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
+
 include(CTest)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)

@@ -128,6 +128,9 @@ const std::vector<Key>& schema() {
        "window: width (cm); 0 = Lx/4"},
       {"video.snapshots", RealListRef(REF(video_snapshots)), Bound::NonNegative,
        "times of PNG snapshots snapshot_<t>s.png (s)"},
+      {"checkpoint.interval", RealRef(REF(checkpoint_interval)), Bound::NonNegative,
+       "wall time between checkpoints of the run (s); 0 = none (SIGINT, SIGTERM and a failure still write "
+       "one); trayseg resume DIR continues from the last"},
   };
   return keys;
 }
@@ -268,7 +271,8 @@ void walk(Scenario& s, const toml::table& t, const std::string& prefix, const Co
     if (const toml::table* sub = node.as_table()) {
       if (known_keys_under(path + ".").empty())
         throw ScenarioError(c.where + ": unknown table [" + path + "]; tables are [run], [tray], "
-                            "[contact], [noise], [species.big], [species.small], [init], [reference], [video]");
+                            "[contact], [noise], [species.big], [species.small], [init], [reference], [box2d], [video], "
+                            "[checkpoint]");
       walk(s, *sub, path + ".", c);
       continue;
     }

@@ -99,6 +99,9 @@ struct Scenario {
   // Simulated time between two video frames (s).
   double video_frame_interval() const { return video_speedup / video_fps; }
 
+  // [checkpoint]
+  double checkpoint_interval = 300;   // wall time between checkpoints (s); 0 = none (signals still write one)
+
   Model model() const;
   // The resolved scenario as TOML, every key present, with units as comments.
   std::string to_toml() const;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -24,67 +25,46 @@ double seconds(Clock::duration d) { return std::chrono::duration<double>(d).coun
 class Box2DBackend final : public Backend {
  public:
   Box2DBackend(const Model& m, const DiscState& init, const Box2DOptions& o)
-      : m_(m), opt_(o), bath_(m.bath()), world_(b2Vec2(0.0f, 0.0f)) {
+      : m_(m), opt_(o), bath_(m.bath()) {
     validate(init);
     const std::size_t n = init.size();
-    double dmax = 0;
-    for (std::size_t i = 0; i < n; ++i) dmax = std::max(dmax, init.diameter[i]);
+    dmax_ = 0;
+    for (std::size_t i = 0; i < n; ++i) dmax_ = std::max(dmax_, init.diameter[i]);
     half_lx_ = 0.5 * m.Lx;
     half_ly_ = 0.5 * m.Ly;
     lxf_ = float(m.Lx);
     wrap_hi_ = half_lx_ + o.wrap_hysteresis;
     wrap_lo_ = -half_lx_ - o.wrap_hysteresis;
-    ghost_on_ = -half_lx_ + o.wrap_hysteresis + dmax + o.ghost_margin;
+    ghost_on_ = -half_lx_ + o.wrap_hysteresis + dmax_ + o.ghost_margin;
     ghost_off_ = ghost_on_ + o.ghost_margin;
     // Right-wrapped discs (at -Lx/2 + h) must land inside the ghost strip and
     // left-wrapped ones (at Lx/2 - h) well outside it; this also gives
     // Lx > 2 D_max, so at most one periodic image of a pair can touch.
-    if (!(m.Lx > 2.0 * (2.0 * o.wrap_hysteresis + dmax + 2.0 * o.ghost_margin)))
+    if (!(m.Lx > 2.0 * (2.0 * o.wrap_hysteresis + dmax_ + 2.0 * o.ghost_margin)))
       throw std::invalid_argument("box2d backend: Lx = " + std::to_string(m.Lx) +
                                   " cm is too short for wrap_hysteresis, ghost_margin and D_max");
 
-    world_.SetAllowSleeping(false);
-    world_.SetWarmStarting(o.warm_starting);
-    world_.SetContinuousPhysics(o.continuous);
-    world_.SetSubStepping(false);
-
-    make_tray(dmax);
-
-    body_.assign(n, nullptr);
-    ghost_.assign(n, nullptr);
     X_.resize(n); Y_.resize(n); p0_.resize(n);
     radius_.resize(n);
     species_ = init.species;
     fixed_ = init.fixed;
     fixed_ix_.assign(n, 0); fixed_iy_.assign(n, 0);
     last_ix_.assign(n, 0); last_iy_.assign(n, 0);
+    std::vector<b2Vec2> pos(n), vel(n);
+    std::vector<std::uint8_t> ghost(n);
     for (std::size_t i = 0; i < n; ++i) {
       radius_[i] = 0.5 * init.diameter[i];
       double x = std::fmod(init.x[i], m.Lx);
       if (x < 0) x += m.Lx;
       if (x >= m.Lx) x -= m.Lx;
-      b2BodyDef bd;
-      bd.type = fixed_[i] ? b2_staticBody : b2_dynamicBody;
       X_[i] = x - half_lx_;
       Y_[i] = init.y[i] - half_ly_;
-      bd.position.Set(float(X_[i]), float(Y_[i]));
-      if (!fixed_[i]) bd.linearVelocity.Set(float(init.vx[i]), float(init.vy[i]));
-      bd.fixedRotation = true;  // a ghost's impulse has lever arm Lx
-      bd.allowSleep = false;
-      bd.bullet = false;
-      bd.userData.pointer = i;
-      b2Body* b = world_.CreateBody(&bd);
-      body_[i] = b;
-      b2CircleShape c;
-      c.m_radius = float(radius_[i]);
-      b2FixtureDef fd = disc_fixture(&c, i);
-      fd.filter.categoryBits = kPrimary;
-      fd.filter.maskBits = kPrimary | kGhost | kWall;
-      b->CreateFixture(&fd);
-      set_mass(i);
-      if (X_[i] < ghost_on_) add_ghost(i);
+      pos[i].Set(float(X_[i]), float(Y_[i]));
+      if (fixed_[i]) vel[i].SetZero();
+      else vel[i].Set(float(init.vx[i]), float(init.vy[i]));
+      ghost[i] = X_[i] < ghost_on_ ? 1 : 0;
     }
-    rebuild_fixed_list();
+    build_world(pos, vel, ghost);
   }
 
   std::string name() const override { return "box2d"; }
@@ -124,7 +104,7 @@ class Box2DBackend final : public Backend {
         if (opt_.double_positions)
           for (std::size_t i = 0; i < n; ++i) p0_[i] = body_[i]->GetPosition();
         const Clock::time_point a = Clock::now();
-        world_.Step(h, opt_.velocity_iterations, opt_.position_iterations);
+        world_->Step(h, opt_.velocity_iterations, opt_.position_iterations);
         in_step += seconds(Clock::now() - a);
         ++world_steps_;
         collect_impulses();
@@ -181,12 +161,103 @@ class Box2DBackend final : public Backend {
     rebuild_fixed_list();
   }
 
-  // Placeholder until the checkpoint work lands (issue #8): refuses clearly.
+  // Checkpoints. Restored exactly: the step (hence the tray phase and the
+  // noise keys), Box2D's float positions and velocities, the double-precision
+  // positions, fixed flags, which discs carry a ghost fixture, the impulse
+  // accumulators of the walls and fixed discs, and the counters of stats().
+  // Not restorable (Box2D 2.4.1 has no snapshot API): the contact list and
+  // its manifolds (the warm-start impulses, used only with warm_starting),
+  // the broadphase tree (fat AABBs, proxy ids) and the island order. restore()
+  // builds a new world from the saved bodies, in the order of construction,
+  // so it does not depend on the history of the backend it is called on; the
+  // contacts are found afresh at the next Step. What differs afterwards is
+  // the order in which the iterative solver visits touching contacts, which
+  // changes the rounding of a disc with several contacts at once (a dense
+  // state), so the trajectory then departs from the uninterrupted one by
+  // float rounding, amplified by the chaos of the dynamics; discs without
+  // contacts continue bit-identically (tests/test_checkpoint.cpp measures
+  // both; box2d_backend.hpp has the numbers).
   std::vector<std::uint8_t> save() const override {
-    throw std::runtime_error("the box2d backend cannot write checkpoints yet");
+    const std::size_t n = body_.size();
+    BlobWriter w;
+    w.put(kBlobTag);
+    w.put(std::uint64_t(n));
+    put_settings(w);
+    w.put(step_); w.put(diag_step_); w.put(world_steps_);
+    w.put(resyncs_); w.put(wraps_); w.put(ghosts_created_); w.put(ghosts_destroyed_); w.put(clamped_);
+    w.put(step_seconds_); w.put(own_seconds_);
+    w.put(imp_bottom_); w.put(imp_top_);
+    w.put(radius_); w.put(species_); w.put(fixed_);
+    w.put(X_); w.put(Y_);
+    std::vector<float> px(n), py(n), vx(n), vy(n);
+    std::vector<std::uint8_t> ghost(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const b2Vec2 p = body_[i]->GetPosition(), v = body_[i]->GetLinearVelocity();
+      px[i] = p.x; py[i] = p.y; vx[i] = v.x; vy[i] = v.y;
+      ghost[i] = ghost_[i] ? 1 : 0;
+    }
+    w.put(px); w.put(py); w.put(vx); w.put(vy); w.put(ghost);
+    w.put(fixed_ix_); w.put(fixed_iy_); w.put(last_ix_); w.put(last_iy_);
+    return w.take();
   }
-  void restore(const std::vector<std::uint8_t>&) override {
-    throw std::runtime_error("the box2d backend cannot restore checkpoints yet");
+
+  // All or nothing: a blob that does not fit leaves the backend as it was.
+  void restore(const std::vector<std::uint8_t>& blob) override {
+    const std::size_t n = body_.size();
+    BlobReader r(blob);
+    std::uint64_t tag = 0, count = 0;
+    r.get(tag);
+    if (tag != kBlobTag) throw std::runtime_error("checkpoint blob: not a Box2D backend state");
+    r.get(count);
+    if (count != n)
+      throw std::runtime_error("checkpoint blob: holds " + std::to_string(count) + " discs, this backend has " +
+                               std::to_string(n));
+    check_settings(r);
+    std::uint64_t step = 0, diag_step = 0, world_steps = 0, resyncs = 0, wraps = 0, created = 0, destroyed = 0,
+                  clamped = 0;
+    double step_seconds = 0, own_seconds = 0, imp_bottom = 0, imp_top = 0;
+    r.get(step); r.get(diag_step); r.get(world_steps);
+    r.get(resyncs); r.get(wraps); r.get(created); r.get(destroyed); r.get(clamped);
+    r.get(step_seconds); r.get(own_seconds);
+    r.get(imp_bottom); r.get(imp_top);
+    std::vector<double> radius, X, Y;
+    std::vector<std::uint8_t> species, fixed, ghost;
+    r.get_sized(radius, n); r.get_sized(species, n); r.get_sized(fixed, n);
+    if (radius != radius_ || species != species_)
+      throw std::runtime_error("checkpoint blob: the discs' diameters or species differ from this backend's");
+    r.get_sized(X, n); r.get_sized(Y, n);
+    std::vector<float> px, py, vx, vy;
+    r.get_sized(px, n); r.get_sized(py, n); r.get_sized(vx, n); r.get_sized(vy, n);
+    r.get_sized(ghost, n);
+    std::vector<double> fix_ix, fix_iy, last_ix, last_iy;
+    r.get_sized(fix_ix, n); r.get_sized(fix_iy, n); r.get_sized(last_ix, n); r.get_sized(last_iy, n);
+    r.expect_end();
+    if (diag_step > step || destroyed > created) throw std::runtime_error("checkpoint blob: inconsistent counters");
+    for (std::size_t i = 0; i < n; ++i) {
+      if (fixed[i] > 1 || ghost[i] > 1) throw std::runtime_error("checkpoint blob: a flag is neither 0 nor 1");
+      // save() only ever sees states that passed the run's guard; anything
+      // else would reach Box2D's broadphase as NaN bounds.
+      if (!std::isfinite(X[i] + Y[i] + double(px[i]) + double(py[i]) + double(vx[i]) + double(vy[i])) ||
+          std::abs(X[i]) > 4.0 * m_.Lx || std::abs(Y[i]) > m_.Ly)
+        throw std::runtime_error("checkpoint blob: disc " + std::to_string(i) +
+                                 " has a position or velocity that is not finite or far outside the tray");
+    }
+
+    std::vector<b2Vec2> pos(n), vel(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      pos[i].Set(px[i], py[i]);
+      vel[i].Set(vx[i], vy[i]);
+    }
+    fixed_.swap(fixed);
+    X_.swap(X); Y_.swap(Y);
+    fixed_ix_.swap(fix_ix); fixed_iy_.swap(fix_iy);
+    last_ix_.swap(last_ix); last_iy_.swap(last_iy);
+    step_ = step; diag_step_ = diag_step;
+    build_world(pos, vel, ghost);
+    world_steps_ = world_steps; resyncs_ = resyncs; wraps_ = wraps;
+    ghosts_created_ = created; ghosts_destroyed_ = destroyed; clamped_ = clamped;
+    step_seconds_ = step_seconds; own_seconds_ = own_seconds;
+    imp_bottom_ = imp_bottom; imp_top_ = imp_top;
   }
 
   Diagnostics take_diagnostics() override {
@@ -224,7 +295,7 @@ class Box2DBackend final : public Backend {
     for (std::size_t i = 0; i < body_.size(); ++i)
       if (!std::isfinite(X_[i]) || !std::isfinite(Y_[i]) || std::abs(Y_[i]) > half_ly_) ++s.outside;
     s.resyncs = resyncs_;
-    for (const b2Contact* c = world_.GetContactList(); c; c = c->GetNext()) {
+    for (const b2Contact* c = world_->GetContactList(); c; c = c->GetNext()) {
       if (!c->IsTouching()) continue;
       const std::uint16_t a = c->GetFixtureA()->GetFilterData().categoryBits;
       const std::uint16_t b = c->GetFixtureB()->GetFilterData().categoryBits;
@@ -273,13 +344,13 @@ class Box2DBackend final : public Backend {
 
   // The kinematic tray: two wall boxes whose inner faces, with Box2D's
   // polygon skin b2_polygonRadius, lie at y = 0 and y = Ly.
-  void make_tray(double dmax) {
+  void make_tray(double dmax, double t) {
     b2BodyDef td;
     td.type = b2_kinematicBody;
-    td.position.Set(float(m_.drive.position(0.0)), 0.0f);
+    td.position.Set(float(m_.drive.position(t)), 0.0f);
     td.fixedRotation = true;
     td.allowSleep = false;
-    tray_ = world_.CreateBody(&td);
+    tray_ = world_->CreateBody(&td);
     // Long enough for every primary, wherever the tray is: |x_w| <= Lx/2 + h + D.
     const double W = half_lx_ + opt_.wrap_hysteresis + std::abs(m_.drive.amplitude) + 2.0 * dmax + 1.0;
     const double T = opt_.wall_thickness, skin = b2_polygonRadius;
@@ -303,6 +374,65 @@ class Box2DBackend final : public Backend {
     };
     bottom_ = wall(-half_ly_ - skin, -half_ly_ - skin - T);
     top_ = wall(half_ly_ + skin, half_ly_ + skin + T);
+  }
+
+  static constexpr std::uint64_t kBlobTag = 0x3144324258534154ull;  // "TASXB2D1": Box2D state, layout 1
+
+  // A new world holding the tray and the discs in index order (body, then
+  // its ghost), as the constructor makes it: at positions `pos` (world
+  // coordinates, float), velocities `vel`, fixed_ and a ghost where ghost[i].
+  void build_world(const std::vector<b2Vec2>& pos, const std::vector<b2Vec2>& vel,
+                   const std::vector<std::uint8_t>& ghost) {
+    const std::size_t n = pos.size();
+    world_ = std::make_unique<b2World>(b2Vec2(0.0f, 0.0f));
+    world_->SetAllowSleeping(false);
+    world_->SetWarmStarting(opt_.warm_starting);
+    world_->SetContinuousPhysics(opt_.continuous);
+    world_->SetSubStepping(false);
+    make_tray(dmax_, double(step_) * m_.dt);
+    body_.assign(n, nullptr);
+    ghost_.assign(n, nullptr);
+    for (std::size_t i = 0; i < n; ++i) {
+      b2BodyDef bd;
+      bd.type = fixed_[i] ? b2_staticBody : b2_dynamicBody;
+      bd.position = pos[i];
+      if (!fixed_[i]) bd.linearVelocity = vel[i];
+      bd.fixedRotation = true;  // a ghost's impulse has lever arm Lx
+      bd.allowSleep = false;
+      bd.bullet = false;
+      bd.userData.pointer = i;
+      b2Body* b = world_->CreateBody(&bd);
+      body_[i] = b;
+      b2CircleShape c;
+      c.m_radius = float(radius_[i]);
+      b2FixtureDef fd = disc_fixture(&c, i);
+      fd.filter.categoryBits = kPrimary;
+      fd.filter.maskBits = kPrimary | kGhost | kWall;
+      b->CreateFixture(&fd);
+      set_mass(i);
+      if (ghost[i]) add_ghost(i);
+    }
+    rebuild_fixed_list();
+  }
+
+  // The settings a continuation depends on, written into and checked against a blob.
+  void put_settings(BlobWriter& w) const {
+    w.put(m_.dt); w.put(m_.Lx); w.put(m_.Ly);
+    w.put(std::int32_t(opt_.substeps)); w.put(std::int32_t(opt_.velocity_iterations));
+    w.put(std::int32_t(opt_.position_iterations));
+    w.put(std::uint8_t(opt_.warm_starting)); w.put(std::uint8_t(opt_.continuous));
+    w.put(std::uint8_t(opt_.double_positions));
+    w.put(opt_.wrap_hysteresis); w.put(opt_.ghost_margin); w.put(opt_.wall_thickness);
+  }
+  void check_settings(BlobReader& r) const {
+    BlobWriter mine;
+    put_settings(mine);
+    const std::vector<std::uint8_t> want = mine.take();
+    std::vector<std::uint8_t> got(want.size());
+    for (auto& b : got) r.get(b);
+    if (got != want)
+      throw std::runtime_error("checkpoint blob: written with other Box2D settings (dt, tray, substeps, "
+                               "iterations, warm_starting, continuous, double_positions, wrap, ghost or wall)");
   }
 
   void set_mass(std::size_t i) {
@@ -463,7 +593,7 @@ class Box2DBackend final : public Backend {
       b2AABB box;
       box.lowerBound.Set(p.x - r, p.y - r);
       box.upperBound.Set(p.x + r, p.y + r);
-      world_.QueryAABB(&q, box);
+      world_->QueryAABB(&q, box);
       const double ri = radius_[i], y = Y_[i] + half_ly_;
       q.worst = std::max(q.worst, (ri - y) / (2.0 * ri));
       q.worst = std::max(q.worst, (y + ri - m_.Ly) / (2.0 * ri));
@@ -474,7 +604,7 @@ class Box2DBackend final : public Backend {
   Model m_;
   Box2DOptions opt_;
   TrayBath bath_;
-  b2World world_;
+  std::unique_ptr<b2World> world_;
   b2Body* tray_ = nullptr;
   const b2Fixture* bottom_ = nullptr;
   const b2Fixture* top_ = nullptr;
@@ -490,6 +620,7 @@ class Box2DBackend final : public Backend {
   std::vector<double> step_ix_, step_iy_;    // same during the current step, per fixed_list_ entry (dyn s)
   double imp_bottom_ = 0, imp_top_ = 0;      // normal impulse on the walls since the last diagnostics (dyn s)
   double half_lx_ = 0, half_ly_ = 0;         // world origin = tray centre (cm)
+  double dmax_ = 0;                          // largest diameter (cm)
   float lxf_ = 0;                            // Lx as Box2D stores it (cm)
   double wrap_hi_ = 0, wrap_lo_ = 0;         // wrap thresholds in x_w (cm)
   double ghost_on_ = 0, ghost_off_ = 0;      // ghost strip edges in x_w (cm)

@@ -47,6 +47,24 @@
 // when x_w leaves [-Lx/2 - h, Lx/2 + h), h = wrap_hysteresis; the ghost strip
 // width is w_ghost = h + D_max + ghost_margin, and a ghost is removed only
 // beyond w_ghost + ghost_margin, where it cannot touch anything.
+//
+// Checkpoints (save/restore; Box2D 2.4.1 has no snapshot API). Restored
+// exactly: the step (hence the tray phase and the noise keys), Box2D's float
+// positions and velocities, the double-precision positions, the fixed flags,
+// which discs carry a ghost fixture, the wall and fixed-disc impulse
+// accumulators and the counters of Box2DStats. Not restored: Box2D's contact
+// list (manifolds, the warm-start impulses that only warm_starting uses),
+// its broadphase tree and island order; restore() builds a new world with
+// the bodies in construction order, and contacts are found afresh at the
+// next Step. A restore is a function of the blob alone (two restores of one
+// blob continue with the same bits). Against the uninterrupted run: discs
+// without contacts continue bit-identically (test), and so may dilute states
+// (a 130-disc run resumed at step 410 stayed identical to 12 s; one resumed
+// at step 790 departed within 40 s); where a disc has several contacts at
+// once, the solver visits them in another order, the rounding differs
+// (1.9e-9 cm after one step at (0.34, 0.30), dt 1e-3) and chaos amplifies it
+// (0.2 cm after 100 steps, a few cm after 1000). tests/test_checkpoint.cpp
+// and tests/test_reliability.cpp measure it.
 #pragma once
 
 #include "backend.hpp"
