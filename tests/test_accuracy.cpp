@@ -1,0 +1,226 @@
+// `trayseg accuracy` (issue 6): the error measures on cases with known
+// answers, the Pareto front, the recommendation rule, and a smoke run of the
+// command on a tiny ladder.
+#include "accuracy.hpp"
+#include "helpers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace trayseg::test {
+namespace {
+
+using namespace trayseg::accuracy;
+
+Setting ref(double dt) { return {"reference", dt, 0, 0}; }
+
+// The law gives e = 0.8 exactly; at dt = 1.5e-6 the measured e is within
+// 0.002 of it for every pair type and the wall at 0.1..200 cm/s, and t_c
+// within 0.5% of the law.
+TEST(AccuracyDeterministic, RestitutionAtFineStepIsTheLaw) {
+  const Model m = paper_model(1.5e-6, false, false);
+  for (const auto& c : collision_cases()) {
+    if (c.speed != 0.1 && c.speed != 200.0) continue;  // the extremes of the range
+    const Collision r = measure_collision(ref(1.5e-6), c);
+    const double tc = (c.b < 0 ? m.wall(c.a) : m.pair(c.a, c.b)).contact_time;
+    std::printf("measured: %s dt 1.5e-6: e = %.5f, t_c = %.5f ms (law %.5f)\n", c.name().c_str(), r.e, r.tc * 1e3, tc * 1e3);
+    EXPECT_NEAR(r.e, 0.8, 0.002) << c.name();
+    EXPECT_NEAR(r.tc, tc, 0.005 * tc) << c.name();
+  }
+}
+
+// Box2D's impulse solver has no contact duration: the contact time error
+// against the reference is near 100%, while its restitution is exact.
+TEST(AccuracyDeterministic, Box2DRestitutionExactContactTimeNot) {
+  const Setting b{"box2d", 1e-3, 8, 1};
+  const CollisionCase c{0, 0, 10.0};
+  const Collision r = measure_collision(b, c), q = measure_collision(ref(3e-6), c);
+  std::printf("measured: box2d dt 1e-3 big-big@10: e = %.6f, t_c = %.4g ms; reference t_c = %.4f ms\n", r.e, r.tc * 1e3,
+              q.tc * 1e3);
+  EXPECT_NEAR(r.e, 0.8, 1e-4);
+  ASSERT_TRUE(std::isfinite(r.tc));
+  EXPECT_LT(r.tc, 0.5 * q.tc);
+}
+
+// The free-disc fit reproduces eq. (5). The reference integrates a free disc
+// exactly (OU step and drift), so its phase error is rounding at any dt;
+// Box2D's symplectic-Euler position leads by w dt / 2 (box2d_backend.hpp):
+// its phase error shrinks with dt, halving with each halving.
+TEST(AccuracyDeterministic, FreeDiscPhaseErrorShrinksWithDt) {
+  const FreeDisc fine = measure_free_disc(ref(1.5e-6), 1);
+  const Model m = paper_model(1.5e-6, true, false);
+  const FreeResponse u = free_response(m.drive, m.species[1].mass / m.species[1].drag);
+  EXPECT_NEAR(fine.v_amp, u.velocity_amplitude, 1e-6 * u.velocity_amplitude);
+  EXPECT_NEAR(fine.v_lag, u.lag, 1e-6);
+  EXPECT_NEAR(fine.x_amp, u.velocity_amplitude / u.omega, 1e-4 * u.velocity_amplitude / u.omega);
+  const FreeDisc coarse = measure_free_disc(ref(4e-4), 1);
+  const double ref_err = std::fabs(std::remainder(coarse.x_lag - fine.x_lag, 2 * kPi));
+  std::printf("measured: reference small free disc dt 4e-4: displacement phase error %.3e rad\n", ref_err);
+  EXPECT_LT(ref_err, 1e-9);
+  double prev = INFINITY;
+  for (double dt : {4e-3, 2e-3, 1e-3, 5e-4}) {
+    const FreeDisc b = measure_free_disc({"box2d", dt, 8, 1}, 1);
+    const double lead = std::remainder(fine.x_lag - b.x_lag, 2 * kPi);
+    std::printf("measured: box2d small free disc dt %g: displacement phase lead %.4e rad (w dt/2 = %.4e)\n", dt, lead,
+                u.omega * dt / 2);
+    EXPECT_NEAR(lead, u.omega * dt / 2, 0.05 * u.omega * dt / 2) << dt;
+    EXPECT_LT(std::fabs(lead), 0.6 * prev) << dt;
+    prev = std::fabs(lead);
+  }
+}
+
+TEST(AccuracyDeterministic, FitSinusoidRecoversAmplitudeAndLag) {
+  std::vector<double> t, y;
+  const double w = 2 * kPi * 12;
+  for (int k = 0; k < 300; ++k) {
+    t.push_back(0.001 * k);
+    y.push_back(3.0 + 0.25 * std::sin(w * t.back() - 1.2));
+  }
+  const Sinusoid s = accuracy::fit_sinusoid(t, y, w);
+  EXPECT_NEAR(s.amplitude, 0.25, 1e-12);
+  EXPECT_NEAR(s.lag, 1.2, 1e-12);
+}
+
+// Momentum is conserved and e = 0.8 at the striker-chain contact, so the
+// three-disc chain's final velocities sum to the striker's (equal masses);
+// the reference and Box2D differ (soft vs rigid chain: the known difference).
+TEST(AccuracyDeterministic, ChainConservesMomentumAndBackendsDiffer) {
+  for (const auto& c : chain_cases()) {
+    const auto r = measure_chain(ref(3e-6), c);
+    const auto b = measure_chain({"box2d", 1e-3, 8, 1}, c);
+    std::printf("measured: %s reference (%.4f, %.4f, %.4f), box2d (%.4f, %.4f, %.4f) v_impact\n", c.name().c_str(), r[0],
+                r[1], r[2], b[0], b[1], b[2]);
+    EXPECT_NEAR(r[0] + r[1] + r[2], 1.0, 1e-9);
+    EXPECT_NEAR(b[0] + b[1] + b[2], 1.0, 1e-5);
+    EXPECT_LT(r[0], r[1]);  // ordered after the collisions: no disc overtakes
+    EXPECT_LT(r[1], r[2]);
+    EXPECT_GT(std::fabs(b[2] - r[2]), 0.1);
+  }
+}
+
+// make_row: identical measurements give zero error; a known change of one
+// quantity gives its relative error in the right column only.
+TEST(AccuracyErrors, MakeRowIsRelativeToTheReference) {
+  Measurement a;
+  a.setting = ref(1.5e-6);
+  a.det.free[0] = {0.336, 1.56, 0.00446, 3.13};
+  a.det.free[1] = {13.45, 1.42, 0.178, 2.99};
+  a.det.collisions = {{0.8, 4.98e-3}, {0.8, 1.2e-3}};
+  a.det.chains = {{-0.1, 0.2, 0.9}};
+  Statistical st;
+  st.runs = 4;
+  st.kT = {0.9, 1.3};
+  st.kT_se = {0.01, 0.02};
+  st.pressure = 2.0;
+  st.pressure_se = 0.1;
+  st.r = {1, 2};
+  st.g = {2.0, 1.0};
+  st.g_se = {0.0, 0.0};
+  a.stat = st;
+  const AccuracyRow same = make_row(a, a);
+  for (int o = 0; o < kObservableCount; ++o) EXPECT_EQ(same.error[std::size_t(o)], 0.0) << observable_name(o);
+
+  Measurement b = a;
+  b.setting = ref(6e-6);
+  b.det.collisions[1].e = 0.792;  // 1% low
+  b.det.free[1].x_lag += 0.01;
+  b.det.chains[0][2] = 0.85;
+  b.stat->kT[1] = 1.339;          // 3% high
+  b.stat->g = {2.0, 1.2};
+  const AccuracyRow r = make_row(b, a);
+  EXPECT_NEAR(r.error[kRestitution], 0.01, 1e-12);
+  EXPECT_NEAR(r.error[kFreePhase], 0.01, 1e-12);
+  EXPECT_EQ(r.error[kFreeAmplitude], 0.0);
+  EXPECT_EQ(r.error[kContactTime], 0.0);
+  EXPECT_NEAR(r.error[kChain], 0.05, 1e-12);
+  EXPECT_NEAR(r.error[kKTSmall], 0.03, 1e-12);
+  EXPECT_NEAR(r.error_bar[kKTSmall], std::sqrt(2.0) * 0.02 / 1.3, 1e-12);
+  EXPECT_EQ(r.error[kKTBig], 0.0);
+  EXPECT_NEAR(r.error[kGrDistance], 0.2 / std::sqrt(5.0), 1e-12);
+
+  // No statistical part: those errors are NaN, not zero.
+  b.stat.reset();
+  EXPECT_TRUE(std::isnan(make_row(b, a).error[kKTBig]));
+  // An unstable setting has no errors.
+  b.cost.stable = false;
+  EXPECT_TRUE(std::isnan(make_row(b, a).error[kRestitution]));
+}
+
+TEST(AccuracyPareto, HandMadeFront) {
+  // (cost, error): A(1, 10) B(2, 5) C(3, 6) D(4, 1) E(2, 5) F(NaN, 0) G(0.5, 20) H(5, 1)
+  const std::vector<std::pair<double, double>> p = {{1, 10}, {2, 5}, {3, 6}, {4, 1}, {2, 5}, {NAN, 0}, {0.5, 20}, {5, 1}};
+  const std::vector<bool> expect = {true, true, false, true, true, false, true, false};
+  EXPECT_EQ(pareto_front(p), expect);
+}
+
+TEST(AccuracyPareto, RecommendTheCheapestPassing) {
+  auto row = [](double cost, double e_rest, bool stable = true) {
+    AccuracyRow r;
+    r.setting = {"x", cost, 0, 0};
+    r.cost.wall_per_sim_s = cost;
+    r.cost.stable = stable;
+    r.error.fill(0.0);
+    r.error[kRestitution] = e_rest;
+    return r;
+  };
+  const auto tol = default_tolerances();
+  std::vector<AccuracyRow> rows = {row(10, 0.001), row(1, 0.02), row(3, 0.005), row(0.5, 0.0, false)};
+  Recommendation rec = recommend(rows, "x", tol);
+  EXPECT_EQ(rec.row, 2);
+  EXPECT_TRUE(rec.failed.empty());
+  rows = {row(10, 0.5), row(1, 0.2)};  // nothing passes: cheapest failing the fewest, and what it fails
+  rec = recommend(rows, "x", tol);
+  EXPECT_EQ(rec.row, 1);
+  ASSERT_EQ(rec.failed.size(), 1u);
+  EXPECT_EQ(rec.failed[0], kRestitution);
+  EXPECT_EQ(recommend(rows, "none", tol).row, -1);
+}
+
+// The whole command on a tiny ladder: files exist, rows for every setting and
+// observable, a recommendation line per backend.
+TEST(AccuracyCommand, SmokeOnTinyLadder) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / ("trayseg_accuracy_smoke_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const std::string cmd = std::string(TRAYSEG_BINARY) + " accuracy --scenario " + TRAYSEG_SOURCE_DIR +
+                          "/scenarios/stripes.toml --out " + out.string() +
+                          " --reference-dt 2.5e-5 5e-5 --box2d-dt 1e-3 --box2d-iterations 8 --box2d-substeps 1"
+                          " --cost-seconds 0.05 --seeds 2 --duration 0.06 --equilibrate 0.02 --sample-interval 0.02"
+                          " --no-progress 2>&1; echo rc=$?";
+  const std::string log = run_capture(cmd);
+  ASSERT_NE(log.find("rc=0"), std::string::npos) << log;
+  for (const char* f : {"speed_vs_error.csv", "speed_vs_error.md", "speed_vs_error.gp", "measurements.csv"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_TRUE(fs::exists(out / "speed_vs_error.png") || log.find("gnuplot") != std::string::npos) << log;
+  std::ifstream csv(out / "speed_vs_error.csv");
+  std::string line;
+  int rows = 0;
+  std::getline(csv, line);
+  while (std::getline(csv, line)) ++rows;
+  EXPECT_EQ(rows, 3 * kObservableCount);
+  std::stringstream md;
+  md << std::ifstream(out / "speed_vs_error.md").rdbuf();
+  EXPECT_NE(md.str().find("- **reference**: reference dt="), std::string::npos) << md.str();
+  EXPECT_NE(md.str().find("- **box2d**: box2d dt=0.001 it=8 sub=1"), std::string::npos) << md.str();
+  // A second run into the same folder is refused (exit 2) without --force.
+  const std::string again = run_capture(std::string(TRAYSEG_BINARY) + " accuracy --scenario " + TRAYSEG_SOURCE_DIR +
+                                        "/scenarios/stripes.toml --out " + out.string() + " --no-progress 2>&1; echo rc=$?");
+  EXPECT_NE(again.find("rc=2"), std::string::npos) << again;
+  fs::remove_all(out);
+}
+
+TEST(AccuracyCommand, RefusesDtAboveTheStabilityLimit) {
+  const std::string log = run_capture(std::string(TRAYSEG_BINARY) + " accuracy --scenario " + TRAYSEG_SOURCE_DIR +
+                                      "/scenarios/stripes.toml --out /tmp/trayseg_accuracy_never --reference-dt 1e-3"
+                                      " --no-progress 2>&1; echo rc=$?");
+  EXPECT_NE(log.find("--reference-dt 0.001"), std::string::npos) << log;
+  EXPECT_NE(log.find("rc=2"), std::string::npos) << log;
+  EXPECT_FALSE(std::filesystem::exists("/tmp/trayseg_accuracy_never"));
+}
+
+}  // namespace
+}  // namespace trayseg::test
