@@ -1,14 +1,24 @@
 # Scenario files, initial states, outputs and the command line.
 add_library(trayseg_app STATIC
+  accuracy.cpp
+  analyze.cpp
   bench.cpp
+  checkpoint.cpp
   compare.cpp
+  depletion.cpp
   dump.cpp
+  guard.cpp
+  export_lammps.cpp
   initial_state.cpp
+  plot.cpp
   run.cpp
   run_folder.cpp
   scenario.cpp
+  sweep.cpp
 )
 target_include_directories(trayseg_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# Checkpoints record the version that wrote them (app/checkpoint.cpp).
+target_compile_definitions(trayseg_app PRIVATE TRAYSEG_VERSION="${PROJECT_VERSION}")
 target_link_libraries(trayseg_app PUBLIC
   trayseg_physics
   trayseg_render

@@ -2,6 +2,7 @@
 
 #include "analysis.hpp"
 #include "initial_state.hpp"
+#include "observables.hpp"
 #include "plot.hpp"
 #include "run.hpp"
 
@@ -65,6 +66,7 @@ namespace {
 
 struct GapResult {
   double force = 0, force_err = 0;  // dyn
+  double kT_small = 0;              // measured kT of the bath, mean of the block-end samples (erg)
   std::size_t small_discs = 0;
   std::string error;
 };
@@ -102,6 +104,9 @@ GapResult run_gap(const Scenario& s, double gap, double equilibrate, int blocks)
     }
     sum += F;
     sum2 += F * F;
+    DiscState now;
+    b->read_state(now);
+    r.kT_small += species_kinetics(now, b->model())[1].kT / blocks;
   }
   r.force = sum / blocks;
   const double var = blocks > 1 ? std::max(0.0, (sum2 - sum * sum / blocks) / (blocks - 1)) : 0.0;
@@ -203,11 +208,11 @@ int depletion_command(const DepletionOptions& o) {
   const double kT = s.Gamma / s.small.drag;  // erg
   {
     std::ofstream csv(out / "depletion.csv");
-    csv << "gap_cm,force_dyn,force_err_dyn,V_over_kT,V_err_over_kT,small_discs\n";
+    csv << "gap_cm,force_dyn,force_err_dyn,V_over_kT,V_err_over_kT,small_discs,kT_small_measured_erg\n";
     char buf[256];
     for (std::size_t k = 0; k < gaps.size(); ++k) {
-      std::snprintf(buf, sizeof buf, "%.6g,%.6g,%.6g,%.6g,%.6g,%zu\n", gaps[k], F[k], res[k].force_err,
-                    V[k] / kT, std::sqrt(var_v[k]) / kT, res[k].small_discs);
+      std::snprintf(buf, sizeof buf, "%.6g,%.6g,%.6g,%.6g,%.6g,%zu,%.6g\n", gaps[k], F[k], res[k].force_err,
+                    V[k] / kT, std::sqrt(var_v[k]) / kT, res[k].small_discs, res[k].kT_small);
       csv << buf;
     }
   }
@@ -221,6 +226,10 @@ int depletion_command(const DepletionOptions& o) {
   j["scenario"] = s.source;
   j["backend"] = s.backend;
   j["kT_erg"] = kT;
+  double kT_measured = 0;
+  for (const auto& r : res) kT_measured += r.kT_small / double(res.size());
+  // Inelastic collisions (e < 1) cool the dense bath below Gamma/mu_s.
+  j["kT_small_measured_erg"] = kT_measured;
   j["small_diameter_cm"] = s.small.diameter;
   j["V0_over_kT"] = V.front() / kT;
   j["V0_err_over_kT"] = std::sqrt(var_v.front()) / kT;

@@ -16,8 +16,9 @@
 //
 // Outputs in DIR (default runs/depletion_<scenario name>):
 //   depletion.csv   gap_cm, force_dyn, force_err_dyn, V_over_kT, V_err_over_kT,
-//                   small_discs (per gap)
-//   depletion.json  kT, the maximum and minimum of V/kT and their gaps,
+//                   small_discs, kT_small_measured_erg (per gap: the bath's
+//                   kT from M <|v - <v>|^2> / 2, mean of the block-end samples)
+//   depletion.json  kT (= Gamma / mu_s, the unit of V) and the bath's measured kT, the maximum and minimum of V/kT and their gaps,
 //                   V(0)/kT, settings, wall time; the paper's expectation
 //   depletion.png   F(r) and V(r)/kT (gnuplot; depletion.gp beside it)
 //   scenario.toml   the resolved scenario

@@ -1,11 +1,17 @@
 // trayseg: granular mixtures on a horizontally oscillating tray.
+#include "accuracy.hpp"
+#include "analyze.hpp"
 #include "bench.hpp"
 #include "compare.hpp"
+#include "depletion.hpp"
+#include "sweep.hpp"
+#include "export_lammps.hpp"
 #include "run.hpp"
 #include "run_folder.hpp"
 
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <iostream>
 
 int main(int argc, char** argv) {
@@ -34,6 +40,19 @@ int main(int argc, char** argv) {
   render.video = "render.mp4";  // never replaces the video.mp4 written live by run
   render_cmd->add_option("--video", render.video, "file name of the video inside the folder (default render.mp4)");
 
+  // resume: continue a run from its checkpoint (app/run.hpp, app/checkpoint.hpp).
+  trayseg::ResumeOptions resume;
+  auto* resume_cmd = app.add_subcommand(
+      "resume", "continue an interrupted run from DIR/checkpoint.bin: dump.lammpstrj and series.csv are "
+                "continued, the video goes to video_part<k>.mp4");
+  resume_cmd->add_option("dir", resume.dir, "run folder")->required();
+  resume_cmd->add_option("--checkpoint", resume.checkpoint,
+                         "checkpoint file (default DIR/checkpoint.bin; DIR/checkpoint.prev.bin is the one before)");
+  resume_cmd->add_option("--threads", resume.threads, "worker threads (0 = all cores); results do not depend on it")
+      ->check(CLI::NonNegativeNumber);
+  resume_cmd->add_flag("!--no-progress", resume.progress, "no progress line on stderr");
+  resume_cmd->add_flag("!--no-video", resume.video, "no video for the resumed part");
+
   trayseg::BenchOptions bench;
   auto* bench_cmd = app.add_subcommand("bench", "particle-steps per second on 1 and 2 threads");
   bench_cmd->add_option("scenario", bench.scenario, "scenario file (default scenarios/stripes.toml)");
@@ -59,6 +78,78 @@ int main(int argc, char** argv) {
   compare_cmd->add_flag("!--no-progress", compare.progress, "no progress line on stderr");
   compare_cmd->add_flag("!--no-video", compare.video, "no compare.mp4 and compare_overlay.mp4");
 
+  // export-lammps: the scenario as a LAMMPS deck (app/export_lammps.hpp, docs/lammps.md).
+  trayseg::ExportLammpsOptions lammps;
+  auto* lammps_cmd = app.add_subcommand(
+      "export-lammps", "write the scenario as a LAMMPS run: in.trayseg, data.trayseg, run.sh "
+                       "(its dump.lammpstrj and series.csv read back with trayseg render)");
+  lammps_cmd->add_option("scenario", lammps.scenario, "scenario file (TOML)")->required();
+  lammps_cmd->add_option("--out", lammps.out, "output folder (default runs/lammps_<scenario name>)");
+  lammps_cmd->add_option("--set", lammps.overrides, "override a scenario key: key=value (repeatable)");
+  lammps_cmd->add_flag("--force", lammps.force, "write into a non-empty output folder");
+
+  trayseg::DepletionOptions depletion;
+  auto* depletion_cmd = app.add_subcommand(
+      "depletion", "Fig. 2: two fixed big discs at surface gap r in small discs; mean force F(r) and "
+                   "potential V(r)/kT: depletion.csv, depletion.json, depletion.png");
+  depletion_cmd->add_option("scenario", depletion.scenario, "scenario file (TOML), e.g. scenarios/depletion.toml")
+      ->required();
+  depletion_cmd->add_option("--out", depletion.out, "output folder (default runs/depletion_<scenario name>)");
+  depletion_cmd->add_option("--set", depletion.overrides, "override a scenario key: key=value (repeatable)");
+  depletion_cmd->add_option("--gaps", depletion.gaps, "surface gaps (cm): first:step:last or a comma list")
+      ->capture_default_str();
+  depletion_cmd->add_option("--equilibrate", depletion.equilibrate, "time before averaging, per gap (s)")
+      ->capture_default_str();
+  depletion_cmd->add_option("--blocks", depletion.blocks, "blocks of the average (error bars)")->capture_default_str();
+  depletion_cmd->add_option("--threads", depletion.threads, "gaps run at once (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
+  depletion_cmd->add_flag("--force", depletion.force, "write into a non-empty output folder");
+  depletion_cmd->add_flag("!--no-progress", depletion.progress, "no progress lines on stderr");
+
+  trayseg::SweepOptions sweep;
+  auto* sweep_cmd = app.add_subcommand(
+      "sweep", "a grid of scenario overrides, one run per point, classified M/LS/CS/G: "
+               "phase_diagram.csv, phase_diagram.png (resumable)");
+  sweep_cmd->add_option("scenario", sweep.scenario, "scenario file (TOML)")->required();
+  sweep_cmd->add_option("--grid", sweep.grid, "an axis: key=v1,v2,... (repeatable; the first is horizontal)")
+      ->required();
+  sweep_cmd->add_option("--out", sweep.out, "output folder (default runs/sweep_<scenario name>); "
+                                            "the same command on the same folder resumes");
+  sweep_cmd->add_option("--set", sweep.overrides, "override a scenario key for every point: key=value");
+  sweep_cmd->add_option("--jobs", sweep.jobs, "runs at once, one thread each (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
+  sweep_cmd->add_flag("--video", sweep.video, "a video.mp4 per point (default: none)");
+  sweep_cmd->add_option("--window", sweep.window, "classification window at the end of each run (s)")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  sweep_cmd->add_flag("!--no-progress", sweep.progress, "no progress lines on stderr");
+
+  // analyze: the analysis measures of a run folder or dump (app/analyze.hpp).
+  trayseg::AnalyzeOptions analyze;
+  auto* analyze_cmd = trayseg::add_analyze_command(app, analyze);
+
+  // accuracy: speed against error of the backends' settings (app/accuracy.hpp, docs/accuracy.md).
+  trayseg::accuracy::AccuracyOptions accuracy;
+  auto* accuracy_cmd = app.add_subcommand(
+      "accuracy", "cost and error of each backend setting against a converged reference: "
+                  "speed_vs_error.csv, speed_vs_error.png, speed_vs_error.md");
+  accuracy_cmd->add_option("--scenario", accuracy.scenario, "scene of the cost and statistical parts")->capture_default_str();
+  accuracy_cmd->add_option("--out", accuracy.out, "output folder (default runs/accuracy)");
+  accuracy_cmd->add_option("--set", accuracy.overrides, "override a scenario key: key=value (repeatable)");
+  accuracy_cmd->add_option("--reference-dt", accuracy.reference_dt, "reference time steps (s); the smallest is the converged reference")
+      ->capture_default_str();
+  accuracy_cmd->add_option("--box2d-dt", accuracy.box2d_dt, "Box2D time steps (s)")->capture_default_str();
+  accuracy_cmd->add_option("--box2d-iterations", accuracy.box2d_iterations, "Box2D velocity iterations")->capture_default_str();
+  accuracy_cmd->add_option("--box2d-substeps", accuracy.box2d_substeps, "Box2D sub-steps per dt")->capture_default_str();
+  accuracy_cmd->add_option("--cost-seconds", accuracy.cost_seconds, "wall time per cost measurement (s)")->capture_default_str();
+  accuracy_cmd->add_option("--seeds", accuracy.stat.seeds, "ensemble size of the statistical part")->capture_default_str();
+  accuracy_cmd->add_option("--duration", accuracy.stat.duration, "simulated time per ensemble run (s)")->capture_default_str();
+  accuracy_cmd->add_option("--equilibrate", accuracy.stat.equilibrate, "start of the averaging window (s)")->capture_default_str();
+  accuracy_cmd->add_option("--sample-interval", accuracy.stat.sample_interval, "time between samples (s)")->capture_default_str();
+  accuracy_cmd->add_flag("!--no-statistical", accuracy.statistical, "skip the ensemble part");
+  accuracy_cmd->add_option("--jobs", accuracy.jobs, "measurements at once, one thread each")->capture_default_str();
+  accuracy_cmd->add_flag("--force", accuracy.force, "write into a non-empty output folder");
+  accuracy_cmd->add_flag("!--no-progress", accuracy.progress, "no progress lines on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -67,8 +158,14 @@ int main(int argc, char** argv) {
     return code == 0 ? 0 : trayseg::kExitBadInput;
   }
   if (*run_cmd) return trayseg::run_command(run);
+  if (*accuracy_cmd) return trayseg::accuracy::accuracy_command(accuracy);
+  if (*analyze_cmd) return trayseg::analyze_command(analyze);
+  if (*sweep_cmd) return trayseg::sweep_command(sweep, std::filesystem::read_symlink("/proc/self/exe").string());
+  if (*depletion_cmd) return trayseg::depletion_command(depletion);
+  if (*resume_cmd) return trayseg::resume_command(resume);
   if (*bench_cmd) return trayseg::bench_command(bench);
   if (*compare_cmd) return trayseg::compare_command(compare);
+  if (*lammps_cmd) return trayseg::export_lammps_command(lammps);
   if (*render_cmd) {
     try {
       // The [video] keys of the run's resolved scenario; its init.file may have moved.

@@ -47,6 +47,7 @@ struct Classified {
   std::string status;  // completed / failed / missing
   std::string cls;     // M, LS, CS, G, or "" when not classified
   double order = NAN, msd = NAN, sqrt3 = NAN, psi6 = NAN, wall = NAN, t_end = NAN;
+  double Sx = NAN, Sy = NAN, S_threshold = NAN;  // stripe_pattern peaks and significance threshold (1)
   int m_star = 0;
   std::string orientation = "none", structure = "none";
   DiscState final_state;
@@ -149,6 +150,9 @@ Classified classify(const fs::path& dir, const SweepOptions& o) {
   const StripePattern sp = stripe_pattern(big_structure_factor(last.discs, s.Lx, s.Ly), s.Lx);
   c.m_star = sp.m_star;
   c.orientation = to_string(sp.orientation);
+  c.Sx = sp.Sx_peak;
+  c.Sy = sp.Sy_peak;
+  c.S_threshold = sp.threshold;
   c.psi6 = big_bond_order(last.discs, s.Lx, s.Ly).local;
   // Window frames: g(r) summed; MSD over frames at whole drive periods.
   const double nu = s.frequency;
@@ -167,7 +171,9 @@ Classified classify(const fs::path& dir, const SweepOptions& o) {
   c.sqrt3 = st.has_sqrt3_peak ? st.sqrt3.height : 0.0;
   const double Db = s.big.diameter;
   c.msd = msd.samples() >= 2 ? msd.value().big / (Db * Db) : NAN;
-  const bool striped = sp.orientation == StripeOrientation::Perpendicular && c.order >= o.order_segregated;
+  // Stripes: a significant S_x peak. Not S_x > S_y: dense big discs layer
+  // at the walls (a large S_y) also where stripes are plain to see.
+  const bool striped = sp.m_star > 0 && sp.Sx_peak >= sp.threshold && c.order >= o.order_segregated;
   if (!striped && std::isfinite(c.msd) && c.msd < o.msd_glass) c.cls = "G";
   else if (!striped) c.cls = "M";
   else c.cls = st.has_sqrt3_peak ? "CS" : "LS";
@@ -352,15 +358,16 @@ int sweep_command(const SweepOptions& o, const std::string& self_exe) {
     std::ofstream csv(out / "phase_diagram.csv");
     csv << "point";
     for (const auto& a : axes) csv << "," << a.key;
-    csv << ",status,class,order,m_star,orientation,structure,sqrt3_peak,psi6_local,msd_over_Db2,t_end,wall_time\n";
+    csv << ",status,class,order,m_star,Sx_peak,Sy_peak,S_threshold,orientation,structure,sqrt3_peak,psi6_local,"
+           "msd_over_Db2,t_end,wall_time\n";
     for (std::size_t i = 0; i < pts.size(); ++i) {
       const Classified& c = res[i];
       csv << pts[i].name;
       for (std::size_t k = 0; k < axes.size(); ++k) csv << "," << axes[k].values[pts[i].index[k]];
       char buf[256];
-      std::snprintf(buf, sizeof buf, ",%s,%s,%.4g,%d,%s,%s,%.4g,%.4g,%.4g,%.6g,%.4g\n", c.status.c_str(),
-                    c.cls.c_str(), c.order, c.m_star, c.orientation.c_str(), c.structure.c_str(), c.sqrt3, c.psi6,
-                    c.msd, c.t_end, c.wall);
+      std::snprintf(buf, sizeof buf, ",%s,%s,%.4g,%d,%.4g,%.4g,%.4g,%s,%s,%.4g,%.4g,%.4g,%.6g,%.4g\n",
+                    c.status.c_str(), c.cls.c_str(), c.order, c.m_star, c.Sx, c.Sy, c.S_threshold,
+                    c.orientation.c_str(), c.structure.c_str(), c.sqrt3, c.psi6, c.msd, c.t_end, c.wall);
       csv << buf;
     }
   }

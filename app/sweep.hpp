@@ -15,7 +15,8 @@
 // from the dump frames of the last `window` seconds of the run:
 //   order    segregation order parameter of the last frame (analysis.hpp)
 //   stripes  the last frame's S_x of the big discs has a significant peak
-//            (stripe_pattern: orientation "perpendicular", m* stripe pairs)
+//            (stripe_pattern: S_x(m*) >= its threshold max(20, 0.05 N_b); not
+//            "S_x above S_y", since dense big discs layer at the walls)
 //   g(r)     of the big discs summed over the window's frames; classify_structure
 //   msd      stroboscopic mean-square displacement of the big discs across the
 //            window (frames at whole drive periods), in units of D_b^2
@@ -31,8 +32,8 @@
 //
 // Outputs in DIR: pNNN/ (one run folder per point), logs/pNNN.log,
 // sweep.json (the grid, per-point status), phase_diagram.csv (per point: the
-// grid values, class, order, m_star, orientation, sqrt3 peak, psi6, msd,
-// wall time) and phase_diagram.png (a thumbnail of each final state at its
+// grid values, class, order, m_star, Sx_peak, Sy_peak, S_threshold,
+// orientation, structure, sqrt3 peak, psi6, msd, wall time) and phase_diagram.png (a thumbnail of each final state at its
 // place in the grid, labelled with its class).
 #pragma once
 

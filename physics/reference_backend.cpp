@@ -25,33 +25,49 @@
 #include <thread>
 
 #include <immintrin.h>
+#include <linux/futex.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <climits>
 
 namespace trayseg {
 namespace {
 
-// A sense-reversing barrier that spins (then yields, so that an
-// oversubscribed machine still progresses): much cheaper than a futex wake-up
-// when each step takes only tens of microseconds.
+// A sense-reversing barrier that spins for a while (a step takes only tens
+// of microseconds, far less than a futex wake-up), then sleeps on a futex,
+// so that a machine with more runnable threads than cores (a shared one)
+// does not lose whole scheduler time slices to a spinning waiter.
 class SpinBarrier {
  public:
   explicit SpinBarrier(int n) : n_(n) {}
   void wait() {
-    const bool sense = !sense_.load(std::memory_order_relaxed);
+    const int sense = 1 - sense_.load(std::memory_order_relaxed);
     if (count_.fetch_add(1, std::memory_order_acq_rel) + 1 == n_) {
       count_.store(0, std::memory_order_relaxed);
-      sense_.store(sense, std::memory_order_release);
+      sense_.store(sense, std::memory_order_seq_cst);
+      if (sleepers_.load(std::memory_order_seq_cst) > 0)
+        syscall(SYS_futex, reinterpret_cast<int*>(&sense_), FUTEX_WAKE_PRIVATE, INT_MAX, nullptr, nullptr, 0);
       return;
     }
-    for (int spins = 0; sense_.load(std::memory_order_acquire) != sense; ++spins) {
-      if (spins < 20000) _mm_pause();
-      else std::this_thread::yield();
+    for (int spins = 0; spins < kSpins; ++spins) {
+      if (sense_.load(std::memory_order_acquire) == sense) return;
+      _mm_pause();
     }
+    sleepers_.fetch_add(1, std::memory_order_seq_cst);
+    while (sense_.load(std::memory_order_seq_cst) != sense)
+      syscall(SYS_futex, reinterpret_cast<int*>(&sense_), FUTEX_WAIT_PRIVATE, 1 - sense, nullptr, nullptr, 0);
+    sleepers_.fetch_sub(1, std::memory_order_relaxed);
   }
 
  private:
+  static constexpr int kSpins = 4000;  // pause instructions before sleeping (about 0.1 ms)
   const int n_;
   std::atomic<int> count_{0};
-  std::atomic<bool> sense_{false};
+  std::atomic<int> sense_{0};  // the futex word
+  std::atomic<int> sleepers_{0};
+  static_assert(sizeof(std::atomic<int>) == sizeof(int) && std::atomic<int>::is_always_lock_free,
+                "the futex needs a plain int");
 };
 
 class ReferenceBackend final : public Backend {
@@ -208,6 +224,16 @@ class ReferenceBackend final : public Backend {
     r.get_sized(species, n);
     r.get_sized(id, n);
     r.expect_end();
+    // Values the next step can use: finite, near the tray (x is wrapped only
+    // at list rebuilds, so it may lie a little outside [0, Lx)), real discs.
+    for (std::size_t i = 0; i < n; ++i) {
+      const double x = v[0][i], y = v[1][i], x0 = v[6][i], y0 = v[7][i], r = v[12][i];
+      bool ok = x > -m_.Lx && x < 2 * m_.Lx && y > -m_.Ly && y < 2 * m_.Ly && x0 >= 0 && x0 < m_.Lx &&
+                y0 > -m_.Ly && y0 < 2 * m_.Ly && r > 0 && r < m_.Ly && species[i] < kSpeciesCount;
+      for (int k = 2; k < 12; ++k) ok = ok && std::isfinite(v[k][i]);
+      if (!ok) throw std::runtime_error("checkpoint blob: disc slot " + std::to_string(i) +
+                                        " has a position, velocity, force or radius no run can reach");
+    }
     {  // id must be a permutation of 0 .. n-1
       std::vector<std::uint8_t> seen(n, 0);
       for (std::uint32_t k : id)

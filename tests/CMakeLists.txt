@@ -10,6 +10,11 @@ add_executable(trayseg_tests
   test_render.cpp
   test_compare.cpp
   test_analysis.cpp
+  test_scenes.cpp
+  test_checkpoint.cpp
+  test_reliability.cpp
+  test_lammps.cpp
+  test_accuracy.cpp
 )
 target_link_libraries(trayseg_tests PRIVATE trayseg_app GTest::gtest_main)
 target_compile_definitions(trayseg_tests PRIVATE
