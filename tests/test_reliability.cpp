@@ -180,9 +180,16 @@ TEST(ReliabilityCli, SigintThenResumeEqualsAnUninterruptedRun) {
   Child b(with({"run", stripes(), "--out", (dir / "B").string()}, args), dir / "B.log");
   // About 0.5 s, and at least one dump frame after the first.
   const auto t1 = Clock::now();
+  // Frames are counted, not seconds: the start (packing) takes longer under
+  // the sanitizers.
+  auto frames_written = [&] {
+    const std::string d = read_file(dir / "B" / "dump.lammpstrj");
+    std::size_t count = 0;
+    for (std::size_t p = d.find("ITEM: TIMESTEP"); p != std::string::npos; p = d.find("ITEM: TIMESTEP", p + 1)) ++count;
+    return count;
+  };
   ASSERT_TRUE(wait_for(b, [&] {
-    return std::chrono::duration<double>(Clock::now() - t1).count() >= 0.5 &&
-           fs::exists(dir / "B" / "summary.json");
+    return std::chrono::duration<double>(Clock::now() - t1).count() >= 0.5 && frames_written() >= 3;
   })) << "the run ended before the signal; make it longer";
   b.signal(SIGINT);
   const auto t_sig = Clock::now();
