@@ -1,5 +1,9 @@
 #include "dump.hpp"
 
+#include <cerrno>
+#include <cstdlib>
+#include <type_traits>
+
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -32,13 +36,19 @@ namespace {
   throw std::runtime_error(path + ":" + std::to_string(line) + ": " + what);
 }
 
-// A whole line as one number, or a refusal naming the file and line.
+// A whole line as one number (nan and inf included, as the writer may
+// write them), or a refusal naming the file and line.
 template <class T> T parse_number(const std::string& path, std::size_t line, const std::string& text,
                                   const char* what) {
-  std::istringstream is(text);
+  const char* b = text.c_str();
+  char* e = nullptr;
+  errno = 0;
   T v{};
-  std::string rest;
-  if (!(is >> v) || (is >> rest)) bad(path, line, std::string(what) + " must be a number, got '" + text.substr(0, 40) + "'");
+  if constexpr (std::is_floating_point_v<T>) v = std::strtod(b, &e);
+  else v = T(std::strtoll(b, &e, 10));
+  while (e && (*e == ' ' || *e == '\t' || *e == '\r')) ++e;
+  if (e == b || !e || *e != '\0' || errno == ERANGE)
+    bad(path, line, std::string(what) + " must be a number, got '" + text.substr(0, 40) + "'");
   return v;
 }
 

@@ -26,8 +26,11 @@ void NeighborList::build(const double* x, const double* y, const double* radius,
   cell_of_.resize(n);
   cell_start_.assign(ncell + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    int cx = std::min(ncx - 1, std::max(0, int(x[i] * sx)));
-    int cy = std::min(ncy - 1, std::max(0, int(y[i] * sy)));
+    // Clamped in double before the conversion (NaN goes to cell 0), so that
+    // a blown-up state cannot make the conversion undefined.
+    auto clamp_cell = [](double v, int n) { return v >= 0 ? (v < double(n - 1) ? int(v) : n - 1) : 0; };
+    const int cx = clamp_cell(x[i] * sx, ncx);
+    const int cy = clamp_cell(y[i] * sy, ncy);
     cell_of_[i] = std::uint32_t(cy * ncx + cx);
     ++cell_start_[cell_of_[i] + 1];
   }

@@ -364,8 +364,10 @@ class ReferenceBackend final : public Backend {
     const int ncy = std::max(1, int(std::ceil(m_.Ly / w)) + 2);
     std::vector<std::uint64_t> key(n);
     for (std::size_t i = 0; i < n; ++i) {
-      const int cx = int(s.x[i] / w);
-      const int cy = std::min(ncy - 1, std::max(0, int(s.y[i] / w) + 1));
+      // Clamped before the conversion (NaN goes to 0): a blown-up state must not make it undefined.
+      auto cell = [](double v, double hi) { return v >= 0 ? (v <= hi ? int(v) : int(hi)) : 0; };
+      const int cx = cell(s.x[i] / w, 1e6);
+      const int cy = std::min(ncy - 1, cell(s.y[i] / w + 1, double(ncy - 1)));
       key[i] = ((std::uint64_t(cx) * std::uint64_t(ncy) + std::uint64_t(cy)) << 32) | id_[i];
     }
     std::vector<std::uint32_t> order(n);
