@@ -69,38 +69,25 @@ Axis parse_axis(const std::string& text) {
   return a;
 }
 
+// The grid's points, the first axis varying fastest: point i has index
+// (i / stride_k) mod n_k on axis k.
 std::vector<Point> make_points(const std::vector<Axis>& axes) {
-  std::vector<Point> pts(1);
-  for (std::size_t k = 0; k < axes.size(); ++k) {
-    std::vector<Point> next;
-    // The first axis varies fastest.
-    for (std::size_t v = 0; v < axes[k].values.size(); ++v)
-      for (const Point& p : pts) {
-        Point q = p;
-        q.index.push_back(v);
-        q.sets.push_back(axes[k].key + "=" + axes[k].values[v]);
-        next.push_back(q);
-      }
-    pts = next;
-  }
-  // Reorder so that the first axis varies fastest.
-  std::vector<Point> ordered;
-  std::size_t total = pts.size();
-  ordered.reserve(total);
-  std::vector<std::size_t> stride(axes.size(), 1);
-  for (std::size_t k = 1; k < axes.size(); ++k) stride[k] = stride[k - 1] * axes[k - 1].values.size();
-  ordered.resize(total);
-  for (const Point& p : pts) {
-    std::size_t id = 0;
-    for (std::size_t k = 0; k < axes.size(); ++k) id += p.index[k] * stride[k];
-    ordered[id] = p;
-  }
+  std::size_t total = 1;
+  for (const Axis& a : axes) total *= a.values.size();
+  std::vector<Point> pts(total);
   for (std::size_t i = 0; i < total; ++i) {
+    std::size_t rest = i;
+    for (const Axis& a : axes) {
+      const std::size_t v = rest % a.values.size();
+      rest /= a.values.size();
+      pts[i].index.push_back(v);
+      pts[i].sets.push_back(a.key + "=" + a.values[v]);
+    }
     char buf[16];
     std::snprintf(buf, sizeof buf, "p%03zu", i);
-    ordered[i].name = buf;
+    pts[i].name = buf;
   }
-  return ordered;
+  return pts;
 }
 
 std::string point_status(const fs::path& dir) {
