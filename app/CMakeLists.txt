@@ -1,6 +1,7 @@
 # Scenario files, initial states, outputs and the command line.
 add_library(trayseg_app STATIC
   accuracy.cpp
+  lammps_peer.cpp
   analyze.cpp
   bench.cpp
   checkpoint.cpp

@@ -1,6 +1,7 @@
 #include "accuracy.hpp"
 
 #include "guard.hpp"
+#include "lammps_peer.hpp"
 #include "initial_state.hpp"
 #include "observables.hpp"
 #include "plot.hpp"
@@ -89,7 +90,7 @@ std::unique_ptr<Backend> make_setting_backend(const Setting& s, Model m, const D
     if (s.substeps > 0) b.substeps = s.substeps;
     return make_box2d_backend(m, init, b);
   }
-  throw std::invalid_argument("accuracy: no backend '" + s.backend + "' to run (external rows come through make_row)");
+  throw std::invalid_argument("accuracy: no in-process backend '" + s.backend + "' (LAMMPS rows run as decks: lammps_peer.hpp)");
 }
 
 // ---- deterministic ----------------------------------------------------------
@@ -669,8 +670,53 @@ std::string plot_script(const std::vector<AccuracyRow>& rows) {
   return g.str();
 }
 
+// The reference against LAMMPS in this run: throughput at the same dt, and
+// the time per simulated second at the cheapest reference dt whose
+// statistical results the ensemble cannot tell from the converged reference
+// (each of kT_big, kT_small, wall_pressure, gr_distance within 2 error bars),
+// against LAMMPS at the paper's dt.
+std::string peer_section(const std::vector<AccuracyRow>& rows, const std::string& lammps_note) {
+  std::ostringstream md;
+  if (!lammps_note.empty()) md << lammps_note << "\n\n";
+  const AccuracyRow* best = nullptr;
+  for (const auto& r : rows) {
+    if (r.setting.backend != "reference" || !r.cost.stable) continue;
+    bool ok = true;
+    for (int k : {kKTBig, kKTSmall, kWallPressure, kGrDistance}) {
+      const double e = r.error[std::size_t(k)], b = r.error_bar[std::size_t(k)];
+      ok = ok && std::isfinite(e) && e <= 2 * b;
+    }
+    if (ok && (!best || r.cost.wall_per_sim_s < best->cost.wall_per_sim_s)) best = &r;
+  }
+  bool any = false;
+  for (const auto& l : rows) {
+    if (l.setting.backend != "lammps") continue;
+    any = true;
+    const AccuracyRow* same = nullptr;
+    for (const auto& r : rows)
+      if (r.setting.backend == "reference" && r.setting.dt == l.setting.dt) same = &r;
+    md << "- " << l.setting.label() << ": " << fmt(l.cost.particle_steps_per_s, "%.3g") << " particle-steps/s, "
+       << fmt(l.cost.wall_per_sim_s, "%.3g") << " wall s per simulated s (LAMMPS's loop time, one process, one core).";
+    if (same)
+      md << " The reference at the same dt: " << fmt(same->cost.particle_steps_per_s, "%.3g")
+         << " particle-steps/s, **" << fmt(same->cost.particle_steps_per_s / l.cost.particle_steps_per_s, "%.2f")
+         << "x** LAMMPS (issue 6's target: 3x).";
+    if (best)
+      md << " Cheapest reference setting statistically indistinguishable from the converged one (kT, wall pressure, g(r) "
+            "each within 2 error bars): " << best->setting.label() << ", " << fmt(best->cost.wall_per_sim_s, "%.3g")
+         << " wall s per simulated s: **" << fmt(l.cost.wall_per_sim_s / best->cost.wall_per_sim_s, "%.1f")
+         << "x** less time than this LAMMPS row per simulated second (issue 6's target: 10x at the paper's dt).";
+    else
+      md << " No reference setting was statistically indistinguishable from the converged one (or the statistical part was skipped).";
+    md << "\n";
+  }
+  if (!any && lammps_note.empty()) md << "No LAMMPS rows (--no-lammps).\n";
+  return md.str();
+}
+
 std::string markdown(const std::vector<AccuracyRow>& rows, const std::array<double, kObservableCount>& tol,
-                     const AccuracyOptions& o, const std::string& convergence, double wall_total) {
+                     const AccuracyOptions& o, const std::string& convergence, double wall_total,
+                     const std::string& lammps_note) {
   std::ostringstream md;
   md << "# Speed against error\n\nScene for cost and statistics: " << o.scenario
      << ". Cost on one thread, all settings timed one after the other in this run. Errors against the converged reference ("
@@ -720,8 +766,8 @@ std::string markdown(const std::vector<AccuracyRow>& rows, const std::array<doub
     md << "\n";
   }
   md << "\n## Convergence of the reference\n\n" << convergence;
-  md << "\n## Not measured here\n\nSegregation order parameter and stripe count after a fixed time (need runs of ~100 s), "
-        "LAMMPS rows (the export will add them through accuracy::make_row).\n";
+  md << "\n## LAMMPS as a peer\n\n" << peer_section(rows, lammps_note);
+  md << "\n## Not measured here\n\nSegregation order parameter and stripe count after a fixed time (need runs of ~100 s).\n";
   return md.str();
 }
 
@@ -749,6 +795,10 @@ int accuracy_command(const AccuracyOptions& o) {
     if (!(dt > 0) || dt > limit)
       return bad("--reference-dt " + fmt(dt, "%g") + ": allowed 0 < dt <= " + fmt(limit, "%.3g") +
                  " s (the reference's stability limit for the stiffest contact)");
+  for (double dt : o.lammps_dt)
+    if (!(dt > 0) || dt > limit)
+      return bad("--lammps-dt " + fmt(dt, "%g") + ": allowed 0 < dt <= " + fmt(limit, "%.3g") +
+                 " s (the deck integrates the same springs as the reference)");
   for (double dt : o.box2d_dt)
     if (!(dt > 0) || dt > 0.05) return bad("--box2d-dt " + fmt(dt, "%g") + ": allowed 0 < dt <= 0.05 s");
   for (int it : o.box2d_iterations)
@@ -771,6 +821,22 @@ int accuracy_command(const AccuracyOptions& o) {
   for (double dt : o.box2d_dt)
     for (int it : o.box2d_iterations)
       for (int su : o.box2d_substeps) settings.push_back({"box2d", dt, it, su});
+  // LAMMPS rows: exported decks run by `lmp` (app/lammps_peer.hpp).
+  LammpsPeer peer{o.lammps ? find_lammps() : std::string(), out / "lammps"};
+  std::string lammps_note;
+  if (o.lammps && peer.lmp.empty()) {
+    lammps_note = "LAMMPS not found (no `lmp` on PATH, TRAYSEG_LMP not set): no LAMMPS rows. "
+                  "Install Debian's lammps package (.ci/setup does).";
+    std::cerr << "warning: " << lammps_note << "\n";
+  }
+  if (!peer.lmp.empty())
+    for (double dt : o.lammps_dt) settings.push_back({"lammps", dt, 0, 0});
+  auto folder = [](const Setting& st) {
+    std::string n = st.label();
+    for (char& c : n)
+      if (c == ' ' || c == '=') c = '_';
+    return n;
+  };
 
   try {
     fs::create_directories(out);
@@ -789,7 +855,9 @@ int accuracy_command(const AccuracyOptions& o) {
     }
     if (o.progress) std::fprintf(stderr, "accuracy: cost of %zu settings, %g s each\n", settings.size(), o.cost_seconds);
     for (auto& m : ms) {
-      m.cost = measure_cost(m.setting, scene_model, warm, o.cost_seconds);
+      m.cost = m.setting.backend == "lammps"
+                   ? measure_lammps_cost(peer, m.setting.dt, scene, warm, o.cost_seconds, peer.work / folder(m.setting) / "cost")
+                   : measure_cost(m.setting, scene_model, warm, o.cost_seconds);
       if (o.progress)
         std::fprintf(stderr, "  %s: %.3g wall s per simulated s, %.3g particle-steps/s%s\n", m.setting.label().c_str(),
                      m.cost.wall_per_sim_s, m.cost.particle_steps_per_s, m.cost.stable ? "" : " (UNSTABLE)");
@@ -806,13 +874,25 @@ int accuracy_command(const AccuracyOptions& o) {
       }
     std::vector<Job> jobs;
     for (std::size_t i = 0; i < settings.size(); ++i) {
-      jobs.push_back({[&ms, i]() { ms[i].det = measure_deterministic(ms[i].setting); },
+      const bool lmp = settings[i].backend == "lammps";
+      const fs::path dir = peer.work / folder(settings[i]);
+      jobs.push_back({[&ms, &peer, i, lmp, dir]() {
+                        ms[i].det = lmp ? measure_lammps_deterministic(peer, ms[i].setting.dt, dir / "deterministic")
+                                        : measure_deterministic(ms[i].setting);
+                      },
                       "deterministic " + settings[i].label()});
       if (!o.statistical) continue;
       for (int k = 0; k < o.stat.seeds; ++k) {
-        jobs.push_back({[&, i, k]() {
+        jobs.push_back({[&, i, k, lmp, dir]() {
+                          const std::uint64_t seed = std::uint64_t(k + 1);
+                          if (lmp) {
+                            stat_runs[i][std::size_t(k)] = measure_lammps_stat_run(
+                                peer, settings[i].dt, scene, seeds_init[std::size_t(k)], seed, o.stat,
+                                dir / ("seed" + std::to_string(seed)));
+                            return;
+                          }
                           Model m = scene_model;
-                          m.seed = std::uint64_t(k + 1);
+                          m.seed = seed;
                           stat_runs[i][std::size_t(k)] = measure_stat_run(settings[i], m, seeds_init[std::size_t(k)], o.stat);
                         },
                         "ensemble seed " + std::to_string(k + 1) + " " + settings[i].label()});
@@ -846,7 +926,7 @@ int accuracy_command(const AccuracyOptions& o) {
     const PlotResult plot = gnuplot_figure(out, "speed_vs_error", plot_script(rows));
     if (!plot.ok) std::cerr << "warning: speed_vs_error.png not drawn: " << plot.message << "\n";
     const double wall = std::chrono::duration<double>(clock::now() - t_start).count();
-    const std::string md = markdown(rows, tol, o, convergence_section(ref_ladder, ref_rows), wall);
+    const std::string md = markdown(rows, tol, o, convergence_section(ref_ladder, ref_rows), wall, lammps_note);
     std::ofstream(out / "speed_vs_error.md") << md;
     std::cout << md;
     std::cerr << "wrote " << out.string() << "/speed_vs_error.{csv,md,png,gp}, measurements.csv in " << fmt(wall, "%.0f")

@@ -36,8 +36,8 @@ namespace trayseg::accuracy {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// One backend setting. backend: "reference", "box2d", or a name given by an
-// external source (the LAMMPS export will add "lammps" rows through make_row).
+// One backend setting. backend: "reference", "box2d" or "lammps" (run as
+// exported decks by app/lammps_peer.hpp).
 struct Setting {
   std::string backend;
   double dt = 0;                 // model time step (s)
@@ -162,8 +162,7 @@ const char* observable_name(int o);
 // Tolerances of the recommendation, per observable (same units as the error).
 std::array<double, kObservableCount> default_tolerances();
 
-// One setting's measured values, the input of make_row. An external backend
-// (LAMMPS, from its export) fills what it measured; stat may be absent.
+// One setting's measured values, the input of make_row; stat may be absent.
 struct Measurement {
   Setting setting;
   Cost cost;
@@ -179,8 +178,7 @@ struct AccuracyRow {
   std::array<bool, kObservableCount> pareto{};       // on its backend's Pareto front for this observable
 };
 
-// Errors of `m` against the converged reference `ref` (the hook for rows of
-// other backends: the LAMMPS export calls this with setting.backend = "lammps").
+// Errors of `m` against the converged reference `ref`, for any backend.
 AccuracyRow make_row(const Measurement& m, const Measurement& ref);
 
 // Pareto front of (cost, error) points, lower is better in both: true for
@@ -212,6 +210,8 @@ struct AccuracyOptions {
   std::vector<double> box2d_dt{1e-4, 2.5e-4, 5e-4, 1e-3, 2e-3, 4e-3};  // s
   std::vector<int> box2d_iterations{2, 8};          // velocity iterations (1)
   std::vector<int> box2d_substeps{1, 4};            // sub-steps per dt (1)
+  std::vector<double> lammps_dt{6e-6};              // s; LAMMPS peer rows (app/lammps_peer.hpp)
+  bool lammps = true;          // false: no LAMMPS rows; true without `lmp` installed: a warning, no rows
   double cost_seconds = 1.0;   // wall time of each cost measurement (s)
   StatOptions stat;
   bool statistical = true;     // false: skip the statistical part

@@ -64,7 +64,6 @@ std::vector<DumpFrame> read_dump(const std::string& path) {
   cur.time = std::numeric_limits<double>::quiet_NaN();
   bool have_step = false;
   double xlo = 0, ylo = 0;   // box corner of the current frame (cm)
-  bool x_periodic = true;    // "pp" along x
   bool have_count = false, have_box = false;  // this frame's NUMBER OF ATOMS and BOX BOUNDS seen
   std::size_t count = 0;                      // this frame's atoms
   auto next = [&](const char* what) {
@@ -99,10 +98,24 @@ std::vector<DumpFrame> read_dump(const std::string& path) {
       std::vector<std::string> flags;
       for (std::string f; fs >> f;) flags.push_back(f);
       if (flags.size() > 3) bad(path, ln, "a triclinic box (" + line.substr(17) + ") is not a tray");
-      x_periodic = flags.empty() || flags[0] == "pp";
+      // The tray is periodic in x: a dump that says otherwise is not one of
+      // its states (its x would be read as wrapped and written back as such).
+      if (!flags.empty() && flags[0] != "pp")
+        bad(path, ln, "x boundary is '" + flags[0].substr(0, 20) + "'; a tray is periodic in x (pp)");
+      // Exactly two numbers per bounds line, "lo hi".
       auto bounds = [&](const char* what, double& lo, double& hi) {
-        std::istringstream bs(next(what));
-        if (!(bs >> lo >> hi) || !(hi > lo)) bad(path, ln, std::string("expected lo < hi for ") + what);
+        const std::string text = next(what);
+        const char* b = text.c_str();
+        char* e = nullptr;
+        lo = std::strtod(b, &e);
+        const bool lo_ok = e != b;
+        const char* m = e;
+        hi = std::strtod(m, &e);
+        const bool hi_ok = lo_ok && e != m;
+        while (e && (*e == ' ' || *e == '\t' || *e == '\r')) ++e;
+        if (!hi_ok || *e != '\0' || !(hi > lo) || !std::isfinite(hi - lo))
+          bad(path, ln, std::string("expected two finite numbers lo < hi for ") + what + ", got '" +
+                            text.substr(0, 40) + "'");
       };
       double hi;
       bounds("the x bounds", xlo, hi);
@@ -141,8 +154,9 @@ std::vector<DumpFrame> read_dump(const std::string& path) {
           bad(path, ln, "atom id must be 1.." + std::to_string(n) + ", each once");
         const std::size_t i = std::size_t(id) - 1;
         seen[i] = 1;
-        const int type = int(v[std::size_t(col["type"])]);
-        if (type != 1 && type != 2) bad(path, ln, "type must be 1 (big) or 2 (small)");
+        const double tv = v[std::size_t(col["type"])];  // compared as read: any double may stand here
+        if (tv != 1 && tv != 2) bad(path, ln, "type must be 1 (big) or 2 (small)");
+        const int type = int(tv);
         const double r = v[std::size_t(col["radius"])];
         if (!(r > 0) || !std::isfinite(r)) bad(path, ln, "radius must be > 0");
         auto& d = cur.discs;
@@ -152,7 +166,7 @@ std::vector<DumpFrame> read_dump(const std::string& path) {
         // LAMMPS wraps periodic coordinates only when it rebuilds its
         // neighbour lists, so x may lie slightly outside the box: wrap it.
         double x = v[std::size_t(col["x"])] - xlo;
-        if (x_periodic && cur.Lx > 0 && (x < 0 || x >= cur.Lx)) {
+        if (x < 0 || x >= cur.Lx) {
           x = std::fmod(x, cur.Lx);
           if (x < 0) x += cur.Lx;
           if (x >= cur.Lx) x -= cur.Lx;

@@ -140,6 +140,9 @@ int main(int argc, char** argv) {
   accuracy_cmd->add_option("--box2d-dt", accuracy.box2d_dt, "Box2D time steps (s)")->capture_default_str();
   accuracy_cmd->add_option("--box2d-iterations", accuracy.box2d_iterations, "Box2D velocity iterations")->capture_default_str();
   accuracy_cmd->add_option("--box2d-substeps", accuracy.box2d_substeps, "Box2D sub-steps per dt")->capture_default_str();
+  accuracy_cmd->add_option("--lammps-dt", accuracy.lammps_dt, "LAMMPS peer time steps (s), run as exported decks by lmp")
+      ->capture_default_str();
+  accuracy_cmd->add_flag("!--no-lammps", accuracy.lammps, "no LAMMPS rows");
   accuracy_cmd->add_option("--cost-seconds", accuracy.cost_seconds, "wall time per cost measurement (s)")->capture_default_str();
   accuracy_cmd->add_option("--seeds", accuracy.stat.seeds, "ensemble size of the statistical part")->capture_default_str();
   accuracy_cmd->add_option("--duration", accuracy.stat.duration, "simulated time per ensemble run (s)")->capture_default_str();

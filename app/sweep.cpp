@@ -83,7 +83,7 @@ std::vector<Point> make_points(const std::vector<Axis>& axes) {
       pts[i].index.push_back(v);
       pts[i].sets.push_back(a.key + "=" + a.values[v]);
     }
-    char buf[16];
+    char buf[24];  // "p" + up to 20 digits
     std::snprintf(buf, sizeof buf, "p%03zu", i);
     pts[i].name = buf;
   }

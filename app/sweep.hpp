@@ -2,9 +2,10 @@
 // (separate processes, --jobs at once, one thread each), then each point's
 // final state classified as in the paper's Fig. 1.
 //
-//   trayseg sweep scenarios/stripes.toml \
-//       --grid species.small.area_fraction=0.10,0.34,0.50 \
+//   trayseg sweep scenarios/stripes.toml
+//       --grid species.small.area_fraction=0.10,0.34,0.50
 //       --grid species.big.area_fraction=0.10,0.30,0.50 --out runs/phase
+// (one command line).
 //
 // Resumable: running the same command again on the same folder skips every
 // point whose summary.json says "completed" and runs the others anew (a

@@ -189,6 +189,7 @@ TEST(AccuracyCommand, SmokeOnTinyLadder) {
   const std::string cmd = std::string(TRAYSEG_BINARY) + " accuracy --scenario " + TRAYSEG_SOURCE_DIR +
                           "/scenarios/stripes.toml --out " + out.string() +
                           " --reference-dt 2.5e-5 5e-5 --box2d-dt 1e-3 --box2d-iterations 8 --box2d-substeps 1"
+                          " --lammps-dt 2.5e-5"
                           " --cost-seconds 0.05 --seeds 2 --duration 0.06 --equilibrate 0.02 --sample-interval 0.02"
                           " --no-progress 2>&1; echo rc=$?";
   const std::string log = run_capture(cmd);
@@ -201,11 +202,13 @@ TEST(AccuracyCommand, SmokeOnTinyLadder) {
   int rows = 0;
   std::getline(csv, line);
   while (std::getline(csv, line)) ++rows;
-  EXPECT_EQ(rows, 3 * kObservableCount);
+  EXPECT_EQ(rows, 4 * kObservableCount);  // reference x 2, box2d, lammps (CI installs lmp)
   std::stringstream md;
   md << std::ifstream(out / "speed_vs_error.md").rdbuf();
   EXPECT_NE(md.str().find("- **reference**: reference dt="), std::string::npos) << md.str();
   EXPECT_NE(md.str().find("- **box2d**: box2d dt=0.001 it=8 sub=1"), std::string::npos) << md.str();
+  EXPECT_NE(md.str().find("- **lammps**: lammps dt=2.5e-05"), std::string::npos) << md.str();
+  EXPECT_NE(md.str().find("The reference at the same dt:"), std::string::npos) << md.str();
   // A second run into the same folder is refused (exit 2) without --force.
   const std::string again = run_capture(std::string(TRAYSEG_BINARY) + " accuracy --scenario " + TRAYSEG_SOURCE_DIR +
                                         "/scenarios/stripes.toml --out " + out.string() + " --no-progress 2>&1; echo rc=$?");

@@ -12,12 +12,16 @@
 //   - the stripes scene (0.34, 0.30), 0.3 s: kT per species and wall pressure
 //     against the reference within 3 standard errors (seed-to-seed spread of
 //     the reference);
-//   - what LAMMPS cannot run faithfully is refused (exit 2, key named).
+//   - what LAMMPS cannot run faithfully is refused (exit 2, key named);
+//   - the peer row of `trayseg accuracy` (app/lammps_peer.hpp) measures the
+//     deterministic cases as the reference does, and its cost and ensemble
+//     runs give finite, stable results.
 // Without `lmp` the tests that need it FAIL (CI installs it in .ci/setup).
 #include "dump.hpp"
 #include "export_lammps.hpp"
 #include "helpers.hpp"
 #include "initial_state.hpp"
+#include "lammps_peer.hpp"
 #include "scenario.hpp"
 
 #include <gtest/gtest.h>
@@ -450,6 +454,67 @@ TEST_F(Lammps, StripesTemperaturesAndWallPressure) {
     EXPECT_LT(err, 0.1 * mean) << keys[k] << ": the error bar is too wide to test anything";
     EXPECT_LT(std::abs(L[std::size_t(k)] - mean), 3 * err) << keys[k];
   }
+}
+
+// ---------------------------------------------------------------------------
+// The LAMMPS peer row of `trayseg accuracy`: its deterministic measurements
+// (free discs, 25 head-on collisions, chains), made from LAMMPS dumps,
+// against the same measurements on the reference backend at the same dt;
+// the cost and one ensemble run of the stripes scene.
+
+TEST_F(Lammps, AccuracyPeerRowMeasuresAsTheReference) {
+  using namespace trayseg::accuracy;
+  const double dt = 6e-6;
+  const LammpsPeer peer{lmp_, dir_};
+  const Deterministic L = measure_lammps_deterministic(peer, dt, dir_ / "det");
+  const Deterministic R = measure_deterministic(Setting{"reference", dt, 0, 0});
+  for (int sp = 0; sp < 2; ++sp) {
+    const auto &l = L.free[std::size_t(sp)], &r = R.free[std::size_t(sp)];
+    std::printf("measured: peer free %s: LAMMPS v %.6f cm/s lag %.6f rad, x %.6f cm; reference %.6f, %.6f, %.6f\n",
+                sp == 0 ? "big" : "small", l.v_amp, l.v_lag, l.x_amp, r.v_amp, r.v_lag, r.x_amp);
+    EXPECT_NEAR(l.v_amp, r.v_amp, 1e-3 * r.v_amp);
+    EXPECT_NEAR(l.x_amp, r.x_amp, 1e-3 * r.x_amp);
+    EXPECT_NEAR(l.v_lag, r.v_lag, 1e-3);
+    EXPECT_NEAR(l.x_lag, r.x_lag, 1e-3);
+  }
+  const auto cases = collision_cases();
+  ASSERT_EQ(L.collisions.size(), cases.size());
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const auto &l = L.collisions[k], &r = R.collisions[k];
+    std::printf("measured: peer %s: e LAMMPS %.5f reference %.5f; t_c %.5f ms vs %.5f ms\n", cases[k].name().c_str(),
+                l.e, r.e, 1e3 * l.tc, 1e3 * r.tc);
+    EXPECT_NEAR(l.e, r.e, 0.003) << cases[k].name();
+    EXPECT_NEAR(l.tc, r.tc, 0.005 * r.tc) << cases[k].name();
+  }
+  ASSERT_EQ(L.chains.size(), R.chains.size());
+  for (std::size_t k = 0; k < L.chains.size(); ++k)
+    for (std::size_t j = 0; j < 3; ++j) EXPECT_NEAR(L.chains[k][j], R.chains[k][j], 0.01) << "chain " << k << " disc " << j;
+
+  Scenario scene = load_scenario(kStripes, {});
+  const DiscState init = build_initial_state(scene);
+  const Cost c = measure_lammps_cost(peer, dt, scene, init, 0.5, dir_ / "cost");
+  std::printf("measured: peer cost: %.3g particle-steps/s, %.3g wall s per simulated s\n", c.particle_steps_per_s,
+              c.wall_per_sim_s);
+  EXPECT_TRUE(c.stable);
+  EXPECT_GT(c.particle_steps_per_s, 1e5);
+  EXPECT_NEAR(c.particle_steps_per_s * c.wall_per_sim_s * dt, double(init.size()), 1e-6 * double(init.size()));
+
+  StatOptions o;
+  o.duration = 0.21;  // not a whole number of 0.05 s intervals: the last 0.01 s is not sampled
+  o.equilibrate = 0.05;
+  o.sample_interval = 0.05;
+  const StatRun st = measure_lammps_stat_run(peer, dt, scene, init, 1, o, dir_ / "stat");
+  ASSERT_TRUE(st.ok) << st.failure;
+  const StatRun rs = measure_stat_run(Setting{"reference", dt, 0, 0}, scene.model(), init, o);
+  ASSERT_TRUE(rs.ok) << rs.failure;
+  std::printf("measured: peer stat run: kT %.4f %.4f erg, pressure %.4f dyn/cm; reference %.4f %.4f, %.4f\n", st.kT[0],
+              st.kT[1], st.pressure, rs.kT[0], rs.kT[1], rs.pressure);
+  EXPECT_EQ(st.gr.frames, rs.gr.frames) << "the same sample times (0.1, 0.15, 0.2 s)";
+  EXPECT_EQ(st.gr.frames, 3u);
+  // One seed each, different noise: within 25% (the seed spread of 0.05-0.3 s
+  // averages is about 5% for kT and pressure, StripesTemperaturesAndWallPressure).
+  for (int sp = 0; sp < 2; ++sp) EXPECT_NEAR(st.kT[std::size_t(sp)], rs.kT[std::size_t(sp)], 0.25 * rs.kT[std::size_t(sp)]);
+  EXPECT_NEAR(st.pressure, rs.pressure, 0.25 * rs.pressure);
 }
 
 // ---------------------------------------------------------------------------

@@ -208,5 +208,32 @@ TEST(Dump, WriteThenReadIsExact) {
   EXPECT_EQ(frames[1].discs.species, a.species);
 }
 
+// Dumps that are not tray states are refused with the file and line: x not
+// periodic (its positions would come back wrapped), and bounds lines that are
+// not exactly "lo hi" (fuzz_dump found both: "pp\x9dff" and "0 4g0").
+TEST(Dump, RefusesBoxesThatAreNotATray) {
+  const std::string head = "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n1\n";
+  const std::string atoms = "ITEM: ATOMS id type radius x y vx vy\n1 1 0.5 35 5 0 0\n";
+  const std::string path = ::testing::TempDir() + "/trayseg_dump_box.lammpstrj";
+  auto refusal = [&](const std::string& box) {
+    { std::ofstream(path) << head << box << atoms; }
+    try {
+      read_dump(path);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(refusal("ITEM: BOX BOUNDS pp ff pp\n0 40\n0 20\n-0.5 0.5\n"), "");
+  EXPECT_EQ(refusal("ITEM: BOX BOUNDS ff ff pp\n0 40\n0 20\n-0.5 0.5\n"),
+            path + ":5: x boundary is 'ff'; a tray is periodic in x (pp)");
+  EXPECT_EQ(refusal("ITEM: BOX BOUNDS pp ff pp\n0 4g0\n0 20\n-0.5 0.5\n"),
+            path + ":6: expected two finite numbers lo < hi for the x bounds, got '0 4g0'");
+  EXPECT_EQ(refusal("ITEM: BOX BOUNDS pp ff pp\n0 40\n0\n-0.5 0.5\n"),
+            path + ":7: expected two finite numbers lo < hi for the y bounds, got '0'");
+  EXPECT_EQ(refusal("ITEM: BOX BOUNDS pp ff pp\n0 40\n-1e308 1e308\n-0.5 0.5\n"),
+            path + ":7: expected two finite numbers lo < hi for the y bounds, got '-1e308 1e308'");
+}
+
 }  // namespace
 }  // namespace trayseg
