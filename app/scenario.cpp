@@ -528,6 +528,10 @@ Scenario parse_scenario(const std::string& text, const std::string& name,
 
 Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides,
                        std::vector<std::string>* warnings, bool check_files) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(file, ec))
+    throw ScenarioError(file + ": is a folder, not a scenario file (a run folder's scenario is " +
+                        (std::filesystem::path(file) / "scenario.toml").string() + ")");
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ScenarioError(file + ": cannot open scenario file");
   std::stringstream ss;

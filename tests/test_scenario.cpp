@@ -129,6 +129,16 @@ int run_cli(const std::string& args) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
+TEST(Scenario, AFolderIsNotAScenarioFile) {
+  const std::string dir = ::testing::TempDir();
+  try {
+    load_scenario(dir, {});
+    FAIL() << "a folder was read as a scenario";
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find(": is a folder, not a scenario file"), std::string::npos) << e.what();
+  }
+}
+
 TEST(ScenarioCli, BadInputExitsTwoAndWritesNothing) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / "trayseg_cli_test";
