@@ -15,6 +15,7 @@ add_library(trayseg_app STATIC
   run.cpp
   run_folder.cpp
   scenario.cpp
+  stability.cpp
   sweep.cpp
 )
 target_include_directories(trayseg_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

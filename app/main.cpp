@@ -4,6 +4,7 @@
 #include "bench.hpp"
 #include "compare.hpp"
 #include "depletion.hpp"
+#include "stability.hpp"
 #include "sweep.hpp"
 #include "export_lammps.hpp"
 #include "run.hpp"
@@ -153,6 +154,18 @@ int main(int argc, char** argv) {
   accuracy_cmd->add_flag("--force", accuracy.force, "write into a non-empty output folder");
   accuracy_cmd->add_flag("!--no-progress", accuracy.progress, "no progress lines on stderr");
 
+  // stability: the hard cases of both backends as a report (app/stability.hpp, docs/stability.md).
+  trayseg::stability::Options stability;
+  auto* stability_cmd = app.add_subcommand(
+      "stability", "hard cases (dense, glassy, 200 cm/s impacts, squeezes, seam corners, dt at the limits, "
+                   "overlapping input, a mid-run change) on both backends: stability.md and .csv");
+  stability_cmd->add_option("--out", stability.out, "output folder (default runs/stability)");
+  stability_cmd->add_option("--only", stability.only, "only the cases whose name contains one of these comma-separated parts");
+  stability_cmd->add_option("--jobs", stability.jobs, "cases at once, one thread each")->capture_default_str();
+  stability_cmd->add_flag("--quick", stability.quick, "every case 5x shorter");
+  stability_cmd->add_flag("--force", stability.force, "write into a non-empty output folder");
+  stability_cmd->add_flag("!--no-progress", stability.progress, "no progress lines on stderr");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -162,6 +175,7 @@ int main(int argc, char** argv) {
   }
   if (*run_cmd) return trayseg::run_command(run);
   if (*accuracy_cmd) return trayseg::accuracy::accuracy_command(accuracy);
+  if (*stability_cmd) return trayseg::stability::stability_command(stability);
   if (*analyze_cmd) return trayseg::analyze_command(analyze);
   if (*sweep_cmd) return trayseg::sweep_command(sweep, std::filesystem::read_symlink("/proc/self/exe").string());
   if (*depletion_cmd) return trayseg::depletion_command(depletion);
