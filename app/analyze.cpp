@@ -137,7 +137,7 @@ void check_options(const AnalyzeOptions& o) {
 }
 
 struct OutputPaths {
-  fs::path csv, json, g_r;
+  fs::path csv, json, g_r, spectrum;
 };
 
 OutputPaths output_paths(const AnalyzeOptions& o, const Inputs& in) {
@@ -148,11 +148,13 @@ OutputPaths output_paths(const AnalyzeOptions& o, const Inputs& in) {
     p.csv = c;
     p.json = dir / (c.stem().string() + ".json");
     p.g_r = dir / (c.stem().string() + "_g_r.csv");
+    p.spectrum = dir / (c.stem().string() + "_interface_spectrum.csv");
   } else {
     const fs::path dir = o.out.empty() ? in.folder : fs::path(o.out);
     p.csv = dir / "analysis.csv";
     p.json = dir / "analysis.json";
     p.g_r = dir / "g_r.csv";
+    p.spectrum = dir / "interface_spectrum.csv";
   }
   return p;
 }
@@ -373,6 +375,22 @@ AnalyzeResult analyze(const AnalyzeOptions& o) {
     }
     if (!f) throw std::runtime_error(out.g_r.string() + ": write failed");
   }
+  {
+    // The interface spectrum of every frame, |h_m| (cm) for m = 1..m_max:
+    // the Fig. 4 scene's modulation growing (one row per frame).
+    std::ofstream f(out.spectrum);
+    if (!f) throw std::runtime_error(out.spectrum.string() + ": cannot write");
+    const std::size_t modes = spectra.empty() ? 0 : spectra.front().size();
+    f << "t";
+    for (std::size_t m = 1; m <= modes; ++m) f << ",h" << m;
+    f << "\n";
+    for (std::size_t k = 0; k < spectra.size(); ++k) {
+      f << csv_cell(Cell{spectrum_t[k], {}});
+      for (double a : spectra[k]) f << "," << csv_cell(Cell{a, {}});
+      f << "\n";
+    }
+    if (!f) throw std::runtime_error(out.spectrum.string() + ": write failed");
+  }
   nlohmann::json j;
   j["input"] = o.input;
   j["dump"] = in.dump.string();
@@ -468,6 +486,7 @@ AnalyzeResult analyze(const AnalyzeOptions& o) {
   res.csv = out.csv.string();
   res.json = out.json.string();
   res.g_r = out.g_r.string();
+  res.spectrum = out.spectrum.string();
   res.frames = frames.size();
   res.msd_frames = msd_frames;
   return res;
@@ -475,7 +494,8 @@ AnalyzeResult analyze(const AnalyzeOptions& o) {
 
 CLI::App* add_analyze_command(CLI::App& app, AnalyzeOptions& o) {
   auto* c = app.add_subcommand(
-      "analyze", "analysis measures of every frame of a run folder or LAMMPS dump: analysis.csv, analysis.json, g_r.csv");
+      "analyze", "analysis measures of every frame of a run folder or LAMMPS dump: analysis.csv, analysis.json, g_r.csv, "
+      "interface_spectrum.csv");
   c->add_option("dir", o.input, "run folder (dump.lammpstrj [+ scenario.toml]) or a dump file")->required();
   c->add_option("--out", o.out, "output folder, or FILE.csv (default: the input's folder)");
   c->add_option("--scenario", o.scenario, "scenario file for the drive, masses and time step (default DIR/scenario.toml)");
@@ -496,7 +516,7 @@ int analyze_command(const AnalyzeOptions& o) {
   try {
     const AnalyzeResult r = analyze(o);
     std::cerr << "wrote " << r.csv << " (" << r.frames << " frames, " << r.msd_frames
-              << " in the stroboscopic MSD), " << r.json << ", " << r.g_r << "\n";
+              << " in the stroboscopic MSD), " << r.json << ", " << r.g_r << ", " << r.spectrum << "\n";
     return kExitOk;
   } catch (const AnalyzeError& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -65,7 +65,7 @@ struct AnalyzeOptions {
 extern const std::vector<std::string> kAnalysisColumns;
 
 struct AnalyzeResult {
-  std::string csv, json, g_r;  // paths written
+  std::string csv, json, g_r, spectrum;  // paths written (spectrum: interface_spectrum.csv)
   std::size_t frames = 0;
   std::size_t msd_frames = 0;  // frames that entered the stroboscopic MSD
 };

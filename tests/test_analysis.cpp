@@ -629,7 +629,9 @@ TEST(Interface, SineInterfaceGivesItsAmplitude) {
   EXPECT_NEAR(f.width, a / std::sqrt(2.0), 4 * sd_bin);
   EXPECT_LT(sd_am, 0.05 * a);  // the test resolves the amplitude to 5%
   for (int k = 1; k <= 80; ++k)
-    if (k != m) EXPECT_LT(f.amplitude[std::size_t(k - 1)], 5 * sd_am) << "mode " << k;
+    if (k != m) {
+      EXPECT_LT(f.amplitude[std::size_t(k - 1)], 5 * sd_am) << "mode " << k;
+    }
   std::printf("measured: sine interface a = %.2f m = %d: |h_m| %.4f (sd %.4f), mean %.4f, bin sd %.3f cm\n", a,
               m, f.amplitude[std::size_t(m - 1)], sd_am, f.mean, sd_bin);
   // Big discs above: the same interface, big_below false.
@@ -858,13 +860,17 @@ TEST(AnalyzeCli, RunFolderAndDumpFileGiveEveryColumn) {
     EXPECT_EQ(num(k, "n_big"), 306.0);
     EXPECT_EQ(num(k, "n_small"), 687.0);
     EXPECT_EQ(num(k, "stroboscopic"), 1.0) << "row " << k;  // every frame is one period apart
-    if (k > 1) EXPECT_GT(num(k, "kT_big"), 0.0) << "row " << k;  // masses from scenario.toml (the start is at rest)
+    if (k > 1) {
+      EXPECT_GT(num(k, "kT_big"), 0.0) << "row " << k;  // masses from scenario.toml (the start is at rest)
+    }
     EXPECT_TRUE(std::isfinite(num(k, "kT_small"))) << "row " << k;
     EXPECT_EQ(rows[k][column("structure")], "liquid");
     EXPECT_EQ(rows[k][column("orientation")], "none");
     EXPECT_LT(std::fabs(num(k, "order")), 0.5);
     EXPECT_NEAR(num(k, "g_peak1_r"), 1.0, 0.05);
-    if (k > 1) EXPECT_GT(num(k, "t"), num(k - 1, "t"));
+    if (k > 1) {
+      EXPECT_GT(num(k, "t"), num(k - 1, "t"));
+    }
   }
   EXPECT_EQ(num(1, "msd"), 0.0);
   EXPECT_GT(num(rows.size() - 1, "msd"), 0.0);
@@ -877,6 +883,14 @@ TEST(AnalyzeCli, RunFolderAndDumpFileGiveEveryColumn) {
   EXPECT_EQ(j["g_r"]["classification"]["phase"], "liquid");
   EXPECT_EQ(j["final"]["n_big"].get<double>(), 306.0);
   EXPECT_EQ(read_csv(run / "g_r.csv").size(), 81u);
+  {  // one spectrum row per frame: t and |h_m| for m = 1..n_bins / 4 (40 bins of 1 cm: 10 modes)
+    const auto spec = read_csv(run / "interface_spectrum.csv");
+    ASSERT_EQ(spec.size(), frames + 1);
+    ASSERT_EQ(spec[0].size(), 11u);
+    EXPECT_EQ(spec[0][0], "t");
+    EXPECT_EQ(spec[0][1], "h1");
+    EXPECT_EQ(spec.back()[0], rows.back()[column("t")]);
+  }
   std::printf("measured: analyze of 0.25 s of stripes: final order %s, m* %s, psi6 local %s, msd %s cm^2, kT_big %s erg\n",
               rows.back()[column("order")].c_str(), rows.back()[column("m_star")].c_str(),
               rows.back()[column("psi6_local")].c_str(), rows.back()[column("msd")].c_str(),
@@ -893,6 +907,7 @@ TEST(AnalyzeCli, RunFolderAndDumpFileGiveEveryColumn) {
   EXPECT_EQ(r2.back()[column("order")], rows.back()[column("order")]);
   EXPECT_TRUE(fs::is_regular_file(other / "a.json"));
   EXPECT_TRUE(fs::is_regular_file(other / "a_g_r.csv"));
+  EXPECT_TRUE(fs::is_regular_file(other / "a_interface_spectrum.csv"));
   fs::remove_all(other);
   fs::remove_all(run);
 }
