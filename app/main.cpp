@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", run.out, "output folder (default runs/<scenario name>)");
   run_cmd->add_option("--set", run.overrides, "override a scenario key: key=value (repeatable)");
   run_cmd->add_option("--threads", run.threads, "worker threads (0 = all cores); results do not depend on it")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 1024).description("0..1024"));
   run_cmd->add_flag("--force", run.force, "write into a non-empty output folder");
   run_cmd->add_flag("!--no-progress", run.progress, "no progress line on stderr");
   run_cmd->add_flag("!--no-video", run.video, "no video.mp4 and no PNG snapshots");
@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   resume_cmd->add_option("--checkpoint", resume.checkpoint,
                          "checkpoint file (default DIR/checkpoint.bin; DIR/checkpoint.prev.bin is the one before)");
   resume_cmd->add_option("--threads", resume.threads, "worker threads (0 = all cores); results do not depend on it")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 1024).description("0..1024"));
   resume_cmd->add_flag("!--no-progress", resume.progress, "no progress line on stderr");
   resume_cmd->add_flag("!--no-video", resume.video, "no video for the resumed part");
 
@@ -103,7 +103,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   depletion_cmd->add_option("--blocks", depletion.blocks, "blocks of the average (error bars)")->capture_default_str();
   depletion_cmd->add_option("--threads", depletion.threads, "gaps run at once (0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(CLI::Range(0, 1024).description("0..1024"));
   depletion_cmd->add_flag("--force", depletion.force, "write into a non-empty output folder");
   depletion_cmd->add_flag("!--no-progress", depletion.progress, "no progress lines on stderr");
 
