@@ -32,14 +32,6 @@ constexpr double kPi = 3.14159265358979323846;
 const char* kSpeciesName[] = {"big", "small"};
 const TrayDrive kPaperDrive{1.2, 12.0};  // A (cm), nu (Hz): physics.md
 
-double nominal_diameter(int species) { return species == 0 ? 1.0 : 0.7; }  // cm
-
-void push_disc(DiscState& d, int species, double x, double y, double vx, double vy) {
-  d.x.push_back(x); d.y.push_back(y); d.vx.push_back(vx); d.vy.push_back(vy);
-  d.diameter.push_back(nominal_diameter(species));
-  d.species.push_back(std::uint8_t(species));
-  d.fixed.push_back(0);
-}
 
 // The paper's model for isolated tests: no drive, no noise and no drag
 // (drag 1e-300 g/s: tau -> infinity), so collisions are the contact law alone.
@@ -73,6 +65,15 @@ void fold_max(double& acc, double v) {
 }
 
 }  // namespace
+
+double case_diameter(int species) { return species == 0 ? 1.0 : 0.7; }  // cm
+
+void push_case_disc(DiscState& d, int species, double x, double y, double vx, double vy) {
+  d.x.push_back(x); d.y.push_back(y); d.vx.push_back(vx); d.vy.push_back(vy);
+  d.diameter.push_back(case_diameter(species));
+  d.species.push_back(std::uint8_t(species));
+  d.fixed.push_back(0);
+}
 
 std::string Setting::label() const {
   std::string s = backend + " dt=" + fmt(dt, "%g");
@@ -110,14 +111,14 @@ std::vector<CollisionCase> collision_cases() {
 Collision measure_collision(const Setting& s, const CollisionCase& c) {
   const Model m = isolated_model(s.dt);
   const double gap = 0.01;  // cm between the surfaces at the start
-  const double Da = nominal_diameter(c.a), Db = c.b < 0 ? 0 : nominal_diameter(c.b);
+  const double Da = case_diameter(c.a), Db = c.b < 0 ? 0 : case_diameter(c.b);
   DiscState d;
   if (c.b < 0) {
-    push_disc(d, c.a, 20.0, Da / 2 + gap, 0.0, -c.speed);
+    push_case_disc(d, c.a, 20.0, Da / 2 + gap, 0.0, -c.speed);
   } else {  // equal and opposite momenta
     const double Ma = m.species[c.a].mass, Mb = m.species[c.b].mass;
-    push_disc(d, c.a, 20.0 - Da / 2 - gap / 2, 10.0, c.speed * Mb / (Ma + Mb), 0.0);
-    push_disc(d, c.b, 20.0 + Db / 2 + gap / 2, 10.0, -c.speed * Ma / (Ma + Mb), 0.0);
+    push_case_disc(d, c.a, 20.0 - Da / 2 - gap / 2, 10.0, c.speed * Mb / (Ma + Mb), 0.0);
+    push_case_disc(d, c.b, 20.0 + Db / 2 + gap / 2, 10.0, -c.speed * Ma / (Ma + Mb), 0.0);
   }
   auto b = make_setting_backend(s, m, d);
   DiscState st;
@@ -174,7 +175,7 @@ FreeDisc measure_free_disc(const Setting& s, int species, int periods) {
   const double w = u.omega;
   // Steady trajectory (eq. 5): v = U sin(wt - lag), x = x0 - U/w cos(wt - lag).
   DiscState d;
-  push_disc(d, species, 20.0 - u.velocity_amplitude / w * std::cos(-u.lag), 10.0, u.velocity(0.0), 0.0);
+  push_case_disc(d, species, 20.0 - u.velocity_amplitude / w * std::cos(-u.lag), 10.0, u.velocity(0.0), 0.0);
   auto b = make_setting_backend(s, m, d);
   const double period = 1.0 / m.drive.frequency;
   const std::uint64_t total = std::uint64_t(std::llround(periods * period / s.dt));
@@ -201,11 +202,11 @@ std::vector<ChainCase> chain_cases() { return {{0}, {1}}; }
 
 std::array<double, 3> measure_chain(const Setting& s, const ChainCase& c) {
   const Model m = isolated_model(s.dt);
-  const double D = nominal_diameter(c.species), v = 10.0, gap = 0.01;  // cm, cm/s, cm
+  const double D = case_diameter(c.species), v = 10.0, gap = 0.01;  // cm, cm/s, cm
   DiscState d;
-  push_disc(d, c.species, 20.0 - D - gap, 10.0, v, 0.0);  // striker
-  push_disc(d, c.species, 20.0, 10.0, 0.0, 0.0);          // two touching discs
-  push_disc(d, c.species, 20.0 + D, 10.0, 0.0, 0.0);
+  push_case_disc(d, c.species, 20.0 - D - gap, 10.0, v, 0.0);  // striker
+  push_case_disc(d, c.species, 20.0, 10.0, 0.0, 0.0);          // two touching discs
+  push_case_disc(d, c.species, 20.0 + D, 10.0, 0.0, 0.0);
   auto b = make_setting_backend(s, m, d);
   // Approach, then 20 pair contact times: the chain has separated long before.
   const double t_end = gap / v + 20 * m.pair(c.species, c.species).contact_time;

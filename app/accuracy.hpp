@@ -52,6 +52,11 @@ std::unique_ptr<Backend> make_setting_backend(const Setting& s, Model m, const D
 
 // ---- deterministic observables ------------------------------------------
 
+// The isolated set-ups use the paper's nominal diameters: 1 cm (big), 0.7 cm (small).
+double case_diameter(int species);
+// Appends a disc of `species` (case_diameter) at (x, y) cm with velocity (vx, vy) cm/s.
+void push_case_disc(DiscState& d, int species, double x, double y, double vx, double vy);
+
 // A head-on collision: species a against species b (b = -1: the wall y = 0)
 // at relative impact speed v (cm/s).
 struct CollisionCase {

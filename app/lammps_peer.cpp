@@ -30,14 +30,6 @@ std::string quote(const std::string& s) {
   return q + "'";
 }
 
-double nominal_diameter(int species) { return species == 0 ? 1.0 : 0.7; }  // cm, as accuracy.cpp
-
-void push_disc(DiscState& d, int species, double x, double y, double vx, double vy) {
-  d.x.push_back(x); d.y.push_back(y); d.vx.push_back(vx); d.vy.push_back(vy);
-  d.diameter.push_back(nominal_diameter(species));
-  d.species.push_back(std::uint8_t(species));
-  d.fixed.push_back(0);
-}
 
 // The schema's defaults (the paper's model), discs given in memory.
 Scenario base_scenario(double dt) {
@@ -182,7 +174,7 @@ Deterministic measure_lammps_deterministic(const LammpsPeer& p, double dt, const
     for (int sp = 0; sp < kSpeciesCount; ++sp) {
       const FreeResponse u = free_response(m.drive, m.species[sp].mass / m.species[sp].drag);
       x_centre[sp] = 10.0 + 20.0 * sp;
-      push_disc(d, sp, x_centre[sp] - u.velocity_amplitude / w * std::cos(-u.lag), 10.0, u.velocity(0.0), 0.0);
+      push_case_disc(d, sp, x_centre[sp] - u.velocity_amplitude / w * std::cos(-u.lag), 10.0, u.velocity(0.0), 0.0);
     }
     s.duration = double(total) * dt;
     s.dump_interval = double(every) * dt;
@@ -220,20 +212,20 @@ Deterministic measure_lammps_deterministic(const LammpsPeer& p, double dt, const
     double tc_max = 0;
     for (const auto& c : cases) {
       const double gap = c.speed * kContactStart;  // cm
-      const double Da = nominal_diameter(c.a);
+      const double Da = case_diameter(c.a);
       if (c.b < 0) {  // along the bottom wall, 4 cm apart
         const double x = 2.0 + 4.0 * wall_slot++;
         placed.push_back({d.size(), d.size()});
-        push_disc(d, c.a, x, Da / 2 + gap, 0.0, -c.speed);
+        push_case_disc(d, c.a, x, Da / 2 + gap, 0.0, -c.speed);
         tc_max = std::max(tc_max, m.wall(c.a).contact_time);
       } else {  // rows at y = 6, 10, 14 (one per pair type), 8 cm apart
         const int row = pair_slot / 5, col = pair_slot % 5;
         ++pair_slot;
-        const double xc = 4.0 + 8.0 * col, y = 6.0 + 4.0 * row, Db = nominal_diameter(c.b);
+        const double xc = 4.0 + 8.0 * col, y = 6.0 + 4.0 * row, Db = case_diameter(c.b);
         const double Ma = m.species[c.a].mass, Mb = m.species[c.b].mass;
         placed.push_back({d.size(), d.size() + 1});
-        push_disc(d, c.a, xc - Da / 2 - gap / 2, y, c.speed * Mb / (Ma + Mb), 0.0);
-        push_disc(d, c.b, xc + Db / 2 + gap / 2, y, -c.speed * Ma / (Ma + Mb), 0.0);
+        push_case_disc(d, c.a, xc - Da / 2 - gap / 2, y, c.speed * Mb / (Ma + Mb), 0.0);
+        push_case_disc(d, c.b, xc + Db / 2 + gap / 2, y, -c.speed * Ma / (Ma + Mb), 0.0);
         tc_max = std::max(tc_max, m.pair(c.a, c.b).contact_time);
       }
     }
@@ -245,7 +237,7 @@ Deterministic measure_lammps_deterministic(const LammpsPeer& p, double dt, const
     for (std::size_t k = 0; k < cases.size(); ++k) {
       const auto& c = cases[k];
       const Placed& q = placed[k];
-      const double Da = nominal_diameter(c.a), Db = c.b < 0 ? 0 : nominal_diameter(c.b);
+      const double Da = case_diameter(c.a), Db = c.b < 0 ? 0 : case_diameter(c.b);
       auto overlap = [&](const DiscState& st) {
         return c.b < 0 ? Da / 2 - st.y[q.i] : (Da + Db) / 2 - std::fabs(st.x[q.j] - st.x[q.i]);
       };
@@ -276,10 +268,10 @@ Deterministic measure_lammps_deterministic(const LammpsPeer& p, double dt, const
     const auto chains = chain_cases();
     for (std::size_t k = 0; k < chains.size(); ++k) {
       const int sp = chains[k].species;
-      const double D = nominal_diameter(sp), y = 6.0 + 8.0 * double(k);
-      push_disc(d, sp, 20.0 - D - gap, y, v, 0.0);
-      push_disc(d, sp, 20.0, y, 0.0, 0.0);
-      push_disc(d, sp, 20.0 + D, y, 0.0, 0.0);
+      const double D = case_diameter(sp), y = 6.0 + 8.0 * double(k);
+      push_case_disc(d, sp, 20.0 - D - gap, y, v, 0.0);
+      push_case_disc(d, sp, 20.0, y, 0.0, 0.0);
+      push_case_disc(d, sp, 20.0 + D, y, 0.0, 0.0);
       t_end = std::max(t_end, gap / v + 20 * m.pair(sp, sp).contact_time);
     }
     s.duration = double(std::uint64_t(std::ceil(t_end / dt))) * dt;

@@ -58,37 +58,33 @@ double mean_kinetic(const DiscState& d, const Model& m) {
   return d.size() ? e / double(d.size()) : 0.0;
 }
 
-// Largest overlap / min(D_i, D_j) of a state, all pairs and both walls (1).
-double max_overlap_of(const DiscState& d, double Lx, double Ly) {
-  double worst = 0;
+// Calls f(overlap (cm), the diameter it is measured against (cm)) for every
+// wall contact and every pair of a state (all pairs: the cases are small or
+// checked once), overlapping or not.
+template <class F> void for_each_contact(const DiscState& d, double Lx, double Ly, F f) {
   for (std::size_t i = 0; i < d.size(); ++i) {
     const double ri = d.diameter[i] / 2;
-    worst = std::max({worst, (ri - d.y[i]) / d.diameter[i], (d.y[i] + ri - Ly) / d.diameter[i]});
+    f(ri - d.y[i], d.diameter[i]);
+    f(d.y[i] + ri - Ly, d.diameter[i]);
     for (std::size_t j = i + 1; j < d.size(); ++j) {
       double dx = d.x[j] - d.x[i];
       dx -= Lx * std::round(dx / Lx);
-      const double dy = d.y[j] - d.y[i];
-      const double ov = (ri + d.diameter[j] / 2) - std::hypot(dx, dy);
-      worst = std::max(worst, ov / std::min(d.diameter[i], d.diameter[j]));
+      f(ri + d.diameter[j] / 2 - std::hypot(dx, d.y[j] - d.y[i]), std::min(d.diameter[i], d.diameter[j]));
     }
   }
+}
+
+// Largest overlap / min(D_i, D_j) of a state, walls counting with D_i (1).
+double max_overlap_of(const DiscState& d, double Lx, double Ly) {
+  double worst = 0;
+  for_each_contact(d, Lx, Ly, [&](double ov, double D) { worst = std::max(worst, ov / D); });
   return worst;
 }
 
 // Elastic energy of the overlaps, k_n delta^2 / 2 per contact (erg).
 double elastic_energy(const DiscState& d, double Lx, double Ly, double kn) {
   double e = 0;
-  auto add = [&](double ov) { if (ov > 0) e += 0.5 * kn * ov * ov; };
-  for (std::size_t i = 0; i < d.size(); ++i) {
-    const double ri = d.diameter[i] / 2;
-    add(ri - d.y[i]);
-    add(d.y[i] + ri - Ly);
-    for (std::size_t j = i + 1; j < d.size(); ++j) {
-      double dx = d.x[j] - d.x[i];
-      dx -= Lx * std::round(dx / Lx);
-      add(ri + d.diameter[j] / 2 - std::hypot(dx, d.y[j] - d.y[i]));
-    }
-  }
+  for_each_contact(d, Lx, Ly, [&](double ov, double) { e += ov > 0 ? 0.5 * kn * ov * ov : 0.0; });
   return e;
 }
 
@@ -211,25 +207,22 @@ std::vector<Case> cases() {
                {"run.dt=" + fmt(1.1 * limit, "%.6g")}, 0.1, 1e-3, {}, {}, 0, {{"reference", {}, "refused"}}});
   c.push_back({"box2d-coarse-dt", "Box2D at dt = 4e-3 s and 1e-2 s on the stripes point", "", {}, 2.0, 1e-3, {}, {}, 0,
                {{"box2d", {"box2d.dt=4e-3"}, "any"}, {"box2d", {"box2d.dt=1e-2"}, "any"}}});
-  // Overlapping input.
-  c.push_back({"overlap-input-0.6", "an initial state with two big discs overlapping by 0.6 D: refused", "", kIsolated,
-               0.01, 3e-5,
-               [=](const Scenario& s) {
-                 DiscState d;
-                 push_disc(d, s, 0, 20, 10, 0, 0);
-                 push_disc(d, s, 0, 20.4, 10, 0, 0);
-                 return d;
-               },
-               {}, 0, {{"reference", {}, "refused"}, {"box2d", {"box2d.dt=1e-3"}, "refused"}}});
-  c.push_back({"overlap-input-0.3", "two big discs overlapping by 0.3 D (below the 0.5 D guard): pushed apart", "",
-               kIsolated, 0.02, 3e-5,
-               [=](const Scenario& s) {
-                 DiscState d;
-                 push_disc(d, s, 0, 20, 10, 0, 0);
-                 push_disc(d, s, 0, 20.7, 10, 0, 0);
-                 return d;
-               },
-               {}, 0, {{"reference", {}, "any"}, {"box2d", {"box2d.dt=1e-3"}, "any"}}});
+  // Overlapping input: above the run's 0.5 D guard (refused), below it (run).
+  for (const double ov : {0.6, 0.3}) {
+    const bool refused = ov > 0.5;
+    c.push_back({"overlap-input-" + fmt(ov, "%g"),
+                 "an initial state with two big discs overlapping by " + fmt(ov, "%g") + " D" +
+                     (refused ? ": refused" : " (below the 0.5 D guard): pushed apart"),
+                 "", kIsolated, refused ? 0.01 : 0.02, 3e-5,
+                 [=](const Scenario& s) {
+                   DiscState d;
+                   push_disc(d, s, 0, 20, 10, 0, 0);
+                   push_disc(d, s, 0, 20 + (1 - ov) * big_d, 10, 0, 0);
+                   return d;
+                 },
+                 {}, 0,
+                 {{"reference", {}, refused ? "refused" : "any"}, {"box2d", {"box2d.dt=1e-3"}, refused ? "refused" : "any"}}});
+  }
   // The tau_b = tau_s continuation: 1 s of the stripes point, then the small
   // discs' mass raised to tau_b mu_s = 1.2143 g for 1 s more.
   c.push_back({"mid-run-tau-equal", "1 s of the stripes point, then M_s = tau_b mu_s (1.2143 g) for 1 s", "", {}, 1.0,
