@@ -418,7 +418,7 @@ int execute(Session& ss) {
                                           wall, render_seconds));
   };
 
-  Progress progress(ss.progress);
+  Progress progress(ss.progress, backend.time());
   int status = kExitOk;
   int stop_signal = 0;
   std::string failure;               // message of a failed run
