@@ -2,6 +2,7 @@
 // parts a test isolates, and small hand-made states.
 #pragma once
 
+#include "accuracy.hpp"
 #include "backend.hpp"
 #include "observables.hpp"
 
@@ -79,36 +80,10 @@ struct EnergyMoments {
   double variance(int sp) const { return sum2[sp] / count[sp] - mean(sp) * mean(sp); }
 };
 
-struct Fit {
-  double amplitude = 0;  // of the fitted sinusoid
-  double lag = 0;        // behind sin(w t) (rad)
-};
-
-// Least-squares fit of a sin(wt) + b cos(wt) + c to samples;
-// a sin + b cos = U sin(wt - lag) with a = U cos(lag), b = -U sin(lag).
-inline Fit fit_sinusoid(const std::vector<double>& t, const std::vector<double>& v, double w) {
-  double S[3][3] = {}, r[3] = {};
-  for (std::size_t k = 0; k < t.size(); ++k) {
-    const double f[3] = {std::sin(w * t[k]), std::cos(w * t[k]), 1.0};
-    for (int i = 0; i < 3; ++i) {
-      r[i] += f[i] * v[k];
-      for (int j = 0; j < 3; ++j) S[i][j] += f[i] * f[j];
-    }
-  }
-  for (int i = 0; i < 3; ++i)  // Gaussian elimination on the 3x3 normal equations
-    for (int j = i + 1; j < 3; ++j) {
-      const double q = S[j][i] / S[i][i];
-      for (int k = 0; k < 3; ++k) S[j][k] -= q * S[i][k];
-      r[j] -= q * r[i];
-    }
-  double x[3];
-  for (int i = 2; i >= 0; --i) {
-    double s = r[i];
-    for (int k = i + 1; k < 3; ++k) s -= S[i][k] * x[k];
-    x[i] = s / S[i][i];
-  }
-  return {std::hypot(x[0], x[1]), std::atan2(-x[1], x[0])};
-}
+// Least-squares fit of a sin(wt) + b cos(wt) + c: amplitude and lag behind
+// sin(w t) (rad); the one `trayseg accuracy` uses (app/accuracy.hpp).
+using Fit = trayseg::accuracy::Sinusoid;
+using trayseg::accuracy::fit_sinusoid;
 
 // Standard output of a shell command.
 inline std::string run_capture(const std::string& cmd) {
