@@ -693,6 +693,10 @@ std::string peer_section(const std::vector<AccuracyRow>& rows, const std::string
   for (const auto& l : rows) {
     if (l.setting.backend != "lammps") continue;
     any = true;
+    if (!std::isfinite(l.cost.particle_steps_per_s)) {
+      md << "- " << l.setting.label() << ": not measured (lmp failed; the notes on stderr say why).\n";
+      continue;
+    }
     const AccuracyRow* same = nullptr;
     for (const auto& r : rows)
       if (r.setting.backend == "reference" && r.setting.dt == l.setting.dt) same = &r;
@@ -856,9 +860,16 @@ int accuracy_command(const AccuracyOptions& o) {
     }
     if (o.progress) std::fprintf(stderr, "accuracy: cost of %zu settings, %g s each\n", settings.size(), o.cost_seconds);
     for (auto& m : ms) {
-      m.cost = m.setting.backend == "lammps"
-                   ? measure_lammps_cost(peer, m.setting.dt, scene, warm, o.cost_seconds, peer.work / folder(m.setting) / "cost")
-                   : measure_cost(m.setting, scene_model, warm, o.cost_seconds);
+      if (m.setting.backend != "lammps") {
+        m.cost = measure_cost(m.setting, scene_model, warm, o.cost_seconds);
+      } else {
+        try {
+          m.cost = measure_lammps_cost(peer, m.setting.dt, scene, warm, o.cost_seconds, peer.work / folder(m.setting) / "cost");
+        } catch (const std::exception& e) {  // the row stays, unmeasured and marked unstable
+          m.cost.stable = false;
+          std::fprintf(stderr, "note: %s: cost run failed: %s\n", m.setting.label().c_str(), e.what());
+        }
+      }
       if (o.progress)
         std::fprintf(stderr, "  %s: %.3g wall s per simulated s, %.3g particle-steps/s%s\n", m.setting.label().c_str(),
                      m.cost.wall_per_sim_s, m.cost.particle_steps_per_s, m.cost.stable ? "" : " (UNSTABLE)");
@@ -878,8 +889,16 @@ int accuracy_command(const AccuracyOptions& o) {
       const bool lmp = settings[i].backend == "lammps";
       const fs::path dir = peer.work / folder(settings[i]);
       jobs.push_back({[&ms, &peer, i, lmp, dir]() {
-                        ms[i].det = lmp ? measure_lammps_deterministic(peer, ms[i].setting.dt, dir / "deterministic")
-                                        : measure_deterministic(ms[i].setting);
+                        if (!lmp) {
+                          ms[i].det = measure_deterministic(ms[i].setting);
+                          return;
+                        }
+                        try {  // a failed deck leaves the row's deterministic errors unmeasured
+                          ms[i].det = measure_lammps_deterministic(peer, ms[i].setting.dt, dir / "deterministic");
+                        } catch (const std::exception& e) {
+                          std::fprintf(stderr, "note: %s: deterministic decks failed: %s\n",
+                                       ms[i].setting.label().c_str(), e.what());
+                        }
                       },
                       "deterministic " + settings[i].label()});
       if (!o.statistical) continue;

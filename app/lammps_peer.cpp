@@ -6,6 +6,8 @@
 #include "guard.hpp"
 #include "observables.hpp"
 
+#include <sys/wait.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -112,7 +114,8 @@ LammpsRun run_lammps(const LammpsPeer& p, const Scenario& s, const DiscState& in
   if (rc != 0) {
     const std::string screen = read_text(dir / "screen.txt");
     const auto at = screen.find("ERROR");
-    throw std::runtime_error(dir.string() + ": lmp failed (exit " + std::to_string(rc) + ")" +
+    const int code = WIFEXITED(rc) ? WEXITSTATUS(rc) : 128 + (WIFSIGNALED(rc) ? WTERMSIG(rc) : 0);
+    throw std::runtime_error(dir.string() + ": lmp failed (exit " + std::to_string(code) + ")" +
                              (at != std::string::npos ? ": " + screen.substr(at, screen.find('\n', at) - at) : ""));
   }
   LammpsRun r;
