@@ -572,6 +572,8 @@ int compare_command(const CompareOptions& o) {
                 << " stability limit " << exact_text(ts.reference_limit)
                 << " s): both run at " << exact_text(ts.dt) << " s\n";
     init = build_initial_state(s);
+    check_initial_state(sr, init, "reference");
+    check_initial_state(sb, init, "box2d");
     ref = std::make_unique<Lane>(make_backend(sr, init, 1));
     b2d = std::make_unique<Lane>(make_backend(sb, init, 1));
   } catch (const ScenarioError& e) {

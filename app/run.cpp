@@ -607,6 +607,19 @@ Scenario load_for_output(const std::string& file, const std::vector<std::string>
   return s;
 }
 
+void refuse_initial_state(const Scenario& s, const DiscState& init, const std::string& backend, GuardTrip t) {
+  t.cause = s.init_kind == "file" ? "the dump holds it; choose another init.file or init.frame"
+                                  : "a defect of the initial packing; please report it";
+  throw ScenarioError(s.source + ": the initial state" +
+                      (s.init_kind == "file" ? " (init.file = \"" + s.init_file + "\")" : std::string()) +
+                      " is refused: " + describe(t, init, 0, 0.0, backend));
+}
+
+void check_initial_state(const Scenario& s, const DiscState& init, const std::string& backend) {
+  if (const auto t = check_state(init, s.model(), backend, guard_limits(s.init_max_overlap)))
+    refuse_initial_state(s, init, backend, *t);
+}
+
 int run_command(const RunOptions& o) {
   using clock = std::chrono::steady_clock;
   // 1. Everything that can refuse the input happens before the folder exists.
@@ -621,19 +634,12 @@ int run_command(const RunOptions& o) {
     ss.s = load_for_output(o.scenario, o.overrides, ss.out, o.force);
     ss.init = build_initial_state(ss.s);
     // An initial state the guard refuses (a hostile init.file) is bad input.
-    const GuardLimits limits = guard_limits(ss.s.init_max_overlap);
     const std::string name = ss.s.backend;
-    auto refuse_init = [&](GuardTrip t) {
-      t.cause = ss.s.init_kind == "file" ? "the dump holds it; choose another init.file or init.frame"
-                                         : "a defect of the initial packing; please report it";
-      throw ScenarioError(ss.s.source + ": the initial state" +
-                          (ss.s.init_kind == "file" ? " (init.file = \"" + ss.s.init_file + "\")" : std::string()) +
-                          " is refused: " + describe(t, ss.init, 0, 0.0, name));
-    };
-    if (const auto t = check_state(ss.init, ss.s.model(), name, limits)) refuse_init(*t);
+    check_initial_state(ss.s, ss.init, name);
     ss.backend = make_backend(ss.s, ss.init, ss.threads);
-    if (const auto t = check_overlap(ss.init, ss.backend->model(), name, ss.backend->take_diagnostics().max_overlap, limits))
-      refuse_init(*t);
+    if (const auto t = check_overlap(ss.init, ss.backend->model(), name, ss.backend->take_diagnostics().max_overlap,
+                                     guard_limits(ss.s.init_max_overlap)))
+      refuse_initial_state(ss.s, ss.init, name, *t);
   } catch (const ScenarioError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;

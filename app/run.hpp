@@ -2,6 +2,7 @@
 #pragma once
 
 #include "backend.hpp"
+#include "guard.hpp"
 #include "renderer.hpp"
 #include "scenario.hpp"
 
@@ -43,6 +44,15 @@ std::vector<std::pair<std::string, std::string>> library_versions();
 // empty unless `force`. Throws ScenarioError.
 Scenario load_for_output(const std::string& file, const std::vector<std::string>& overrides,
                          const std::filesystem::path& out, bool force);
+
+// Refuses (ScenarioError naming the scenario, and init.file if it gave the
+// state) an initial state that the run's guard would stop at once: not
+// finite, outside the tray, too fast (app/guard.hpp). Every command that
+// builds backends from a scenario calls it first.
+void check_initial_state(const Scenario& s, const DiscState& init, const std::string& backend);
+// The same refusal for a trip found otherwise (the backend's overlap check).
+[[noreturn]] void refuse_initial_state(const Scenario& s, const DiscState& init, const std::string& backend,
+                                       GuardTrip trip);
 
 // Runs write checkpoint.bin every checkpoint.interval seconds of wall time
 // (app/checkpoint.hpp), and on SIGINT/SIGTERM: the first signal finishes the

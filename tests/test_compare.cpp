@@ -275,6 +275,22 @@ TEST(Compare, BadInputMakesNoFolder) {
   EXPECT_EQ(run_binary("compare '" + kStripes + "' --threshold -1" + dir), 2);
   EXPECT_EQ(run_binary("compare" + dir), 2);
   EXPECT_FALSE(fs::exists(out));
+  // An init.file that the run's guard refuses (a speed of 1e300 cm/s) is
+  // refused here too, before either backend is built (Box2D asserted on it).
+  const fs::path in = fresh_dir("compare_hostile");
+  fs::create_directories(in);
+  std::ofstream(in / "d.lammpstrj") << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp ff pp\n"
+                                       "0 40\n0 20\n-0.5 0.5\nITEM: ATOMS id type radius x y vx vy\n"
+                                       "1 1 0.5 10 10 1e300 0\n2 2 0.35 20 5 0 0\n";
+  std::ofstream(in / "s.toml") << "[run]\nduration = 0.1\n[init]\nkind = \"file\"\nfile = '" << (in / "d.lammpstrj").string()
+                               << "'\n";
+  o = CompareOptions{};
+  o.scenario = (in / "s.toml").string();
+  o.out = out.string();
+  o.progress = false;
+  EXPECT_EQ(compare_command(o), kExitBadInput);
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove_all(in);
 }
 
 }  // namespace
