@@ -510,15 +510,6 @@ void run_jobs(std::vector<Job>& jobs, int threads, bool progress) {
   if (failure) std::rethrow_exception(failure);
 }
 
-double min_stability_limit(const Model& m) {
-  double lim = INFINITY;
-  for (int a = 0; a < kSpeciesCount; ++a) {
-    lim = std::min(lim, stability_limit(m.wall(a)));
-    for (int b = a; b < kSpeciesCount; ++b) lim = std::min(lim, stability_limit(m.pair(a, b)));
-  }
-  return lim;
-}
-
 std::string csv_num(double v) { return std::isfinite(v) ? fmt(v, "%.8g") : std::string(""); }
 
 void write_measurements(const fs::path& file, const std::vector<Measurement>& ms) {
@@ -795,7 +786,7 @@ int accuracy_command(const AccuracyOptions& o) {
   }
   const Model scene_model = scene.model();
   if (o.reference_dt.empty()) return bad("--reference-dt: give at least one time step (s)");
-  const double limit = min_stability_limit(scene_model);
+  const double limit = contact_limits(scene_model).stability_limit;
   for (double dt : o.reference_dt)
     if (!(dt > 0) || dt > limit)
       return bad("--reference-dt " + fmt(dt, "%g") + ": allowed 0 < dt <= " + fmt(limit, "%.3g") +

@@ -514,18 +514,9 @@ CompareTimeStep compare_time_step(const Scenario& s) {
   Scenario b = s;
   b.backend = "box2d";
   c.box2d_dt = b.backend_dt();
-  const Model m = s.model();
-  const char* names[] = {"big", "small"};
-  c.reference_limit = std::numeric_limits<double>::infinity();
-  for (int a = 0; a < kSpeciesCount; ++a)
-    for (int k = a; k <= kSpeciesCount; ++k) {
-      const PairCoefficients pc = k == kSpeciesCount ? m.wall(a) : m.pair(a, k);
-      const double lim = stability_limit(pc);
-      if (lim < c.reference_limit) {
-        c.reference_limit = lim;
-        c.stiffest = std::string(names[a]) + "-" + (k == kSpeciesCount ? "wall" : names[k]);
-      }
-    }
+  const ContactLimits cl = contact_limits(s.model());
+  c.reference_limit = cl.stability_limit;
+  c.stiffest = cl.stiffest;
   c.cap = floor_two_digits(kCompareCapFactor * c.reference_limit);
   c.capped = c.box2d_dt > c.cap;
   c.dt = c.capped ? c.cap : c.box2d_dt;

@@ -200,18 +200,9 @@ void check_lammps_exportable(const Scenario& s, const DiscState& init) {
                         "as trayseg's \"uniform\") and has no Gaussian option, so the deck would "
                         "run another noise; use noise.distribution = \"uniform\" (or noise.Gamma = 0)");
   // The deck integrates the contact springs with run.dt, whatever run.backend is.
-  Model m = s.model();
-  m.dt = s.dt;
-  double limit = 1e300;
-  std::string stiffest;
-  for (int a = 0; a < kSpeciesCount; ++a)
-    for (int b = a; b <= kSpeciesCount; ++b) {
-      const PairCoefficients c = b == kSpeciesCount ? m.wall(a) : m.pair(a, b);
-      if (stability_limit(c) < limit) {
-        limit = stability_limit(c);
-        stiffest = std::string(kSpeciesName[a]) + "-" + (b == kSpeciesCount ? "wall" : kSpeciesName[b]);
-      }
-    }
+  const ContactLimits cl = contact_limits(s.model());
+  const double limit = cl.stability_limit;
+  const std::string& stiffest = cl.stiffest;
   if (s.dt > limit)
     throw ScenarioError(w + ": key 'run.dt' = " + num(s.dt) + ": above the stability limit " +
                         num(limit) + " s of the stiffest contact (" + stiffest +

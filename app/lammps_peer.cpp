@@ -52,29 +52,6 @@ Scenario isolated_scenario(double dt) {
 
 std::uint64_t steps_of(double t, double dt) { return std::max<std::uint64_t>(1, std::uint64_t(std::llround(t / dt))); }
 
-// series.csv of a deck: one map per row.
-std::vector<std::map<std::string, double>> read_series(const fs::path& p) {
-  std::ifstream f(p);
-  if (!f) throw std::runtime_error(p.string() + ": LAMMPS wrote no series");
-  std::string line;
-  std::getline(f, line);
-  std::vector<std::string> names;
-  {
-    std::stringstream hs(line);
-    for (std::string c; std::getline(hs, c, ',');) names.push_back(c);
-  }
-  std::vector<std::map<std::string, double>> rows;
-  while (std::getline(f, line)) {
-    if (line.empty()) continue;
-    std::stringstream ls(line);
-    std::map<std::string, double> row;
-    std::size_t k = 0;
-    for (std::string c; std::getline(ls, c, ',') && k < names.size(); ++k)
-      row[names[k]] = c.empty() ? std::nan("") : std::strtod(c.c_str(), nullptr);
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 std::string read_text(const fs::path& p) {
   std::ifstream f(p);
@@ -84,6 +61,31 @@ std::string read_text(const fs::path& p) {
 }
 
 }  // namespace
+
+std::vector<std::map<std::string, double>> read_series(const fs::path& p) {
+  std::ifstream f(p);
+  if (!f) throw std::runtime_error(p.string() + ": no series");
+  auto fields = [](const std::string& l) {
+    std::vector<std::string> out;
+    std::stringstream ss(l);
+    for (std::string c; std::getline(ss, c, ',');) out.push_back(c);
+    if (!l.empty() && l.back() == ',') out.push_back("");
+    return out;
+  };
+  std::string line;
+  std::vector<std::string> names;
+  if (std::getline(f, line)) names = fields(line);
+  std::vector<std::map<std::string, double>> rows;
+  while (std::getline(f, line)) {
+    if (line.empty()) continue;
+    const auto c = fields(line);
+    std::map<std::string, double> row;
+    for (std::size_t k = 0; k < c.size() && k < names.size(); ++k)
+      if (!c[k].empty()) row[names[k]] = std::strtod(c[k].c_str(), nullptr);
+    rows.push_back(row);
+  }
+  return rows;
+}
 
 std::string find_lammps() {
   if (const char* e = std::getenv("TRAYSEG_LMP"); e && *e) return e;

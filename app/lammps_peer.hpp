@@ -22,12 +22,18 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
+#include <vector>
 
 namespace trayseg::accuracy {
 
 // The LAMMPS binary: $TRAYSEG_LMP if set, else `lmp` on PATH; "" if none.
 std::string find_lammps();
+
+// A series.csv (trayseg's or a deck's): one map per row, column -> value;
+// empty fields are left out. Throws std::runtime_error if it cannot be read.
+std::vector<std::map<std::string, double>> read_series(const std::filesystem::path& p);
 
 struct LammpsPeer {
   std::string lmp;              // binary

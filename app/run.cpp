@@ -599,12 +599,16 @@ Scenario load_for_output(const std::string& file, const std::vector<std::string>
   std::vector<std::string> warnings;
   Scenario s = load_scenario(file, overrides, &warnings);
   for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
+  check_output_folder(out, force);
+  return s;
+}
+
+void check_output_folder(const fs::path& out, bool force) {
   if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out)) && !force)
     throw ScenarioError("--out " + out.string() +
                         ": exists and is not an empty folder; choose another or pass --force");
   if (fs::exists(out) && !fs::is_directory(out))
     throw ScenarioError("--out " + out.string() + ": exists and is not a folder");
-  return s;
 }
 
 void refuse_initial_state(const Scenario& s, const DiscState& init, const std::string& backend, GuardTrip t) {

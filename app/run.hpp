@@ -44,6 +44,9 @@ std::vector<std::pair<std::string, std::string>> library_versions();
 // empty unless `force`. Throws ScenarioError.
 Scenario load_for_output(const std::string& file, const std::vector<std::string>& overrides,
                          const std::filesystem::path& out, bool force);
+// Its folder check alone, for commands without a scenario file: a non-empty
+// folder needs `force`, a file is never one. Throws ScenarioError.
+void check_output_folder(const std::filesystem::path& out, bool force);
 
 // Refuses (ScenarioError naming the scenario, and init.file if it gave the
 // state) an initial state that the run's guard would stop at once: not

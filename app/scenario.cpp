@@ -374,18 +374,9 @@ void check_consistency(const Scenario& s, std::vector<std::string>* warnings, bo
   }
   // Time step against the stiffest contact (reference backend only: Box2D
   // resolves contacts as hard constraints and has no spring).
-  const Model m = s.model();
-  double dt_limit = 1e300, tc_min = 1e300;
-  std::string stiffest;
-  const char* names[] = {"big", "small"};
-  for (int a = 0; a < kSpeciesCount; ++a) {
-    for (int b = a; b <= kSpeciesCount; ++b) {
-      const PairCoefficients c = b == kSpeciesCount ? m.wall(a) : m.pair(a, b);
-      const std::string label = std::string(names[a]) + "-" + (b == kSpeciesCount ? "wall" : names[b]);
-      if (stability_limit(c) < dt_limit) { dt_limit = stability_limit(c); stiffest = label; }
-      tc_min = std::min(tc_min, c.contact_time);
-    }
-  }
+  const ContactLimits lim = contact_limits(s.model());
+  const double dt_limit = lim.stability_limit, tc_min = lim.min_contact_time;
+  const std::string& stiffest = lim.stiffest;
   if (s.backend == "reference") {
     if (s.dt > dt_limit)
       throw ScenarioError(w + ": key 'run.dt' = " + format_real(s.dt) +

@@ -191,11 +191,7 @@ std::vector<Case> cases() {
                1.1 * std::max({law_overlap(200, Mb / 2, kn, big_d), law_overlap(150, Mb, kn, big_d),
                                law_overlap(150, Ms, kn, small_d)})});
   // Time steps near and above the limits.
-  double limit = INFINITY;
-  for (int a = 0; a < 2; ++a) {
-    limit = std::min(limit, stability_limit(bm.wall(a)));
-    for (int b = a; b < 2; ++b) limit = std::min(limit, stability_limit(bm.pair(a, b)));
-  }
+  const double limit = contact_limits(bm).stability_limit;
   c.push_back({"dt-0.9-limit", "the reference at 0.9 x its single-contact stability limit (" + fmt(0.9 * limit) +
                                    " s) on the stripes point",
                "", {"run.dt=" + fmt(0.9 * limit, "%.6g")}, 2.0, 1e-3, {}, {}, 0, {{"reference", {}, "any"}}});
@@ -382,9 +378,10 @@ int stability_command(const Options& o) {
     std::cerr << "error: --jobs " << o.jobs << ": at least 1\n";
     return kExitBadInput;
   }
-  std::error_code ec;
-  if (fs::exists(out, ec) && !(fs::is_directory(out, ec) && fs::is_empty(out, ec)) && !o.force) {
-    std::cerr << "error: --out " << out.string() << ": exists and is not an empty folder; choose another or pass --force\n";
+  try {
+    check_output_folder(out, o.force);
+  } catch (const ScenarioError& e) {
+    std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
   }
   const auto t0 = std::chrono::steady_clock::now();

@@ -5,6 +5,7 @@
 #include "contact_law.hpp"
 #include "tray_bath.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <stdexcept>
@@ -54,6 +55,29 @@ struct Model {
     return TrayBath(drive, species, Gamma, dt, seed, noise_distribution);
   }
 };
+
+// The contacts that bound the time step: the pair or wall contact with the
+// smallest stability_limit (contact_law.hpp) and the shortest contact time.
+struct ContactLimits {
+  double stability_limit = 0;   // of the stiffest contact (s)
+  std::string stiffest;         // its name: "small-small", "big-wall", ...
+  double min_contact_time = 0;  // of the fastest contact (s)
+};
+inline ContactLimits contact_limits(const Model& m) {
+  const char* names[] = {"big", "small"};
+  ContactLimits c;
+  c.stability_limit = c.min_contact_time = 1e300;
+  for (int a = 0; a < kSpeciesCount; ++a)
+    for (int b = a; b <= kSpeciesCount; ++b) {  // b = kSpeciesCount: the wall
+      const PairCoefficients p = b == kSpeciesCount ? m.wall(a) : m.pair(a, b);
+      if (stability_limit(p) < c.stability_limit) {
+        c.stability_limit = stability_limit(p);
+        c.stiffest = std::string(names[a]) + "-" + (b == kSpeciesCount ? "wall" : names[b]);
+      }
+      c.min_contact_time = std::min(c.min_contact_time, p.contact_time);
+    }
+  return c;
+}
 
 // Quantities a backend accumulates between two calls of take_diagnostics().
 struct Diagnostics {

@@ -73,12 +73,7 @@ void write_text(const fs::path& p, const std::string& text) {
 }
 
 // The LAMMPS binary: $TRAYSEG_LMP, or lmp on PATH; "" if there is none.
-std::string lammps_binary() {
-  if (const char* e = std::getenv("TRAYSEG_LMP"); e && *e) return e;
-  std::string p = run_capture("command -v lmp 2>/dev/null");
-  while (!p.empty() && (p.back() == '\n' || p.back() == ' ')) p.pop_back();
-  return p;
-}
+std::string lammps_binary() { return accuracy::find_lammps(); }
 
 // `trayseg SUBCOMMAND ARGS`, stderr kept in *err.
 int trayseg(const std::string& args, const fs::path& err_file, std::string* err = nullptr) {
@@ -93,30 +88,7 @@ std::string sets(const std::vector<std::string>& overrides) {
   return a;
 }
 
-// One row of series.csv per map; empty fields are left out.
-std::vector<std::map<std::string, double>> read_series(const fs::path& p) {
-  std::ifstream in(p);
-  std::string line;
-  std::vector<std::string> names;
-  std::vector<std::map<std::string, double>> rows;
-  auto fields = [](const std::string& l) {
-    std::vector<std::string> f;
-    std::string x;
-    std::stringstream ss(l);
-    while (std::getline(ss, x, ',')) f.push_back(x);
-    if (!l.empty() && l.back() == ',') f.push_back("");
-    return f;
-  };
-  if (std::getline(in, line)) names = fields(line);
-  while (std::getline(in, line)) {
-    const auto f = fields(line);
-    std::map<std::string, double> row;
-    for (std::size_t i = 0; i < f.size() && i < names.size(); ++i)
-      if (!f[i].empty()) row[names[i]] = std::stod(f[i]);
-    rows.push_back(row);
-  }
-  return rows;
-}
+using accuracy::read_series;  // one row of series.csv per map; empty fields are left out
 
 class Lammps : public ::testing::Test {
  protected:
