@@ -4,12 +4,86 @@
 #include "observables.hpp"
 #include "run.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
+#include <algorithm>
 #include <chrono>
+#include <atomic>
+#include <functional>
+#include <thread>
 #include <cstdio>
 #include <iostream>
 #include <map>
 
 namespace trayseg {
+namespace {
+
+// The cores this process may run on.
+std::vector<int> allowed_cores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::vector<int> cores;
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return cores;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &set)) cores.push_back(c);
+  return cores;
+}
+
+// Runs f with the calling thread pinned to one core, then restores its mask
+// (before any OpenMP team exists that could inherit the pinned one).
+// Returns false if the core cannot be pinned.
+bool on_core(int core, const std::function<void()>& f) {
+  cpu_set_t old, one;
+  if (pthread_getaffinity_np(pthread_self(), sizeof old, &old) != 0) return false;
+  CPU_ZERO(&one);
+  CPU_SET(core, &one);
+  if (pthread_setaffinity_np(pthread_self(), sizeof one, &one) != 0) return false;
+  f();
+  pthread_setaffinity_np(pthread_self(), sizeof old, &old);
+  return true;
+}
+
+// Throughput of `copies` independent single-thread runs at once, copy k
+// pinned to cores[k]: each runs `make_run()`'s block of steps over and over
+// until `seconds` of wall time have passed since all of them started, and
+// only whole blocks inside that window count. Nothing is shared between
+// the copies, so no threaded code can beat their sum on this machine.
+double copies_at_once(const std::vector<int>& cores, int copies, double seconds,
+                      const std::function<std::function<std::uint64_t()>()>& make_run) {
+  using clock = std::chrono::steady_clock;
+  std::vector<double> work(std::size_t(copies), 0.0);
+  std::atomic<int> ready{0};
+  std::atomic<bool> go{false};
+  std::vector<std::thread> pool;
+  for (int k = 0; k < copies; ++k) {
+    pool.emplace_back([&, k] {
+      cpu_set_t one;
+      CPU_ZERO(&one);
+      CPU_SET(cores[std::size_t(k)], &one);
+      pthread_setaffinity_np(pthread_self(), sizeof one, &one);
+      auto block = make_run();  // set up before the clock starts
+      ready.fetch_add(1);
+      while (!go.load()) std::this_thread::yield();
+      const auto t0 = clock::now();
+      double done = 0;
+      while (true) {
+        const double d = double(block());
+        if (std::chrono::duration<double>(clock::now() - t0).count() > seconds) break;
+        done += d;
+      }
+      work[std::size_t(k)] = done / seconds;
+    });
+  }
+  while (ready.load() < copies) std::this_thread::yield();
+  go.store(true);
+  for (auto& t : pool) t.join();
+  double sum = 0;
+  for (double w : work) sum += w;
+  return sum;
+}
+
+}  // namespace
 
 int bench_command(const BenchOptions& o) {
   using clock = std::chrono::steady_clock;
@@ -42,22 +116,51 @@ int bench_command(const BenchOptions& o) {
   std::printf("bench: %s, backend %s, %zu discs, dt = %g s, %llu steps per measurement\n",
               s.source.c_str(), s.backend.c_str(), init.size(), s.backend_dt(),
               static_cast<unsigned long long>(steps));
-  std::map<int, double> best;
+  // One measurement: particle-steps per second and the final state's hash.
+  auto measure = [&](int threads, double& rate, std::uint64_t& h) {
+    auto b = make_backend(s, warm, threads);
+    const auto t0 = clock::now();
+    b->advance(steps);
+    const double w = std::chrono::duration<double>(clock::now() - t0).count();
+    DiscState end;
+    b->read_state(end);
+    h = state_hash(end);
+    rate = double(steps) * n / w;
+    return w;
+  };
+  const int tmax = *std::max_element(o.threads.begin(), o.threads.end());
+  const std::vector<int> cores = o.per_core && tmax > 1 ? allowed_cores() : std::vector<int>{};
+  std::map<int, double> best, core_best, copies_best;
   std::map<int, std::uint64_t> hash;
   for (int r = 0; r < o.rounds; ++r) {
     for (int t : o.threads) {
-      auto b = make_backend(s, warm, t);
-      const auto t0 = clock::now();
-      b->advance(steps);
-      const double w = std::chrono::duration<double>(clock::now() - t0).count();
-      DiscState end;
-      b->read_state(end);
-      hash[t] = state_hash(end);
-      const double rate = double(steps) * n / w;
+      double rate;
+      const double w = measure(t, rate, hash[t]);
       best[t] = std::max(best[t], rate);
       std::printf("  round %d  threads %d  %.3g particle-steps/s  %.2f s wall per simulated s  hash %016llx\n",
                   r + 1, t, rate, w / (double(steps) * s.backend_dt()),
                   static_cast<unsigned long long>(hash[t]));
+    }
+    for (int c : cores) {
+      double rate = 0;
+      std::uint64_t h = 0;
+      if (!on_core(c, [&] { measure(1, rate, h); })) continue;
+      core_best[c] = std::max(core_best[c], rate);
+      std::printf("  round %d  1 thread on core %d  %.3g particle-steps/s\n", r + 1, c, rate);
+    }
+    for (int t : o.threads) {
+      if (t < 2 || std::size_t(t) > cores.size()) continue;
+      const std::uint64_t block = std::max<std::uint64_t>(200, steps / 100);
+      const double rate = copies_at_once(cores, t, o.seconds, [&] {
+        auto b = std::shared_ptr<Backend>(make_backend(s, warm, 1));
+        return std::function<std::uint64_t()>([b, block, n] {
+          b->advance(block);
+          return std::uint64_t(double(block) * n);
+        });
+      });
+      copies_best[t] = std::max(copies_best[t], rate);
+      std::printf("  round %d  %d independent single-thread copies at once, one per core  %.3g particle-steps/s in all\n",
+                  r + 1, t, rate);
     }
   }
   const int t1 = o.threads.front();
@@ -66,6 +169,23 @@ int bench_command(const BenchOptions& o) {
     same = same && hash[t] == hash[t1];
     std::printf("best: threads %d  %.3g particle-steps/s  (x%.2f of %d thread%s)\n", t, best[t],
                 best[t] / best[t1], t1, t1 == 1 ? "" : "s");
+  }
+  if (!core_best.empty()) {
+    // Ratios are to the fastest single thread seen (pinned or not), so that
+    // a round the scheduler put on the slower core cannot flatter them.
+    double one = best.count(1) ? best[1] : 0.0;
+    std::printf("cores:");
+    for (const auto& [c, v] : core_best) {
+      std::printf("  core %d %.3g", c, v);
+      one = std::max(one, v);
+    }
+    std::printf(" particle-steps/s (one thread pinned to each)\n");
+    for (int t : o.threads) {
+      if (!copies_best.count(t)) continue;
+      std::printf("threads %d: x%.2f of the fastest single thread (%.3g); %d independent copies at once "
+                  "do x%.2f, the most this machine allows; %.0f%% of that reached\n",
+                  t, best[t] / one, one, t, copies_best[t] / one, 100.0 * best[t] / copies_best[t]);
+    }
   }
   std::printf("final states %s across thread counts\n", same ? "bit-identical" : "DIFFER");
   return same ? 0 : 1;

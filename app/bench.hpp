@@ -1,5 +1,8 @@
 // `trayseg bench`: particle-steps per second of a backend on a scenario, on
 // 1 and 2 threads, with a hash that shows every thread count computed the same bits.
+// One thread pinned to each core in turn measures what the cores themselves
+// allow: on a shared machine one core is often slower than the other (its
+// host sibling is busy), and n threads can then never reach n times one.
 #pragma once
 
 #include <string>
@@ -13,6 +16,7 @@ struct BenchOptions {
   std::vector<int> threads = {1, 2};
   double seconds = 3;   // wall time per measurement (s)
   int rounds = 3;       // alternating rounds; the best of each thread count is kept
+  bool per_core = true;  // also one thread pinned to each core: the machine's own ceiling
 };
 
 int bench_command(const BenchOptions& o);

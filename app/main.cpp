@@ -61,6 +61,7 @@ int main(int argc, char** argv) {
   bench_cmd->add_option("--threads", bench.threads, "thread counts to compare")->check(CLI::PositiveNumber);
   bench_cmd->add_option("--seconds", bench.seconds, "wall time per measurement (s)")->check(CLI::PositiveNumber);
   bench_cmd->add_option("--rounds", bench.rounds, "alternating rounds, best kept")->check(CLI::PositiveNumber);
+  bench_cmd->add_flag("!--no-per-core", bench.per_core, "skip the single-thread runs pinned to each core");
 
   trayseg::CompareOptions compare;
   auto* compare_cmd = app.add_subcommand(

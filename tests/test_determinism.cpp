@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <regex>
+#include <thread>
+
 namespace trayseg::test {
 namespace {
 
@@ -84,6 +87,21 @@ TEST(Determinism, RestoreRefusesABlobThatDoesNotFit) {
   fewer.resize(init.size() - 1);
   auto c = make_backend(s, fewer, 1);
   EXPECT_THROW(c->restore(b->save()), std::runtime_error);
+}
+
+// The bench on a small tray: threads give the same bits, and the machine's
+// own ceiling (independent single-thread copies, one per core) is measured.
+TEST(BenchCommand, ComparesThreadsWithIndependentCopies) {
+  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one core: no ceiling to measure";
+  const std::string log = run_capture(std::string(TRAYSEG_BINARY) + " bench " + TRAYSEG_SOURCE_DIR +
+                                      "/scenarios/stripes.toml --set tray.Lx=10 --set tray.Ly=10"
+                                      " --seconds 0.05 --rounds 1 2>&1; echo rc=$?");
+  EXPECT_NE(log.find("final states bit-identical across thread counts"), std::string::npos) << log;
+  EXPECT_NE(log.find("rc=0"), std::string::npos) << log;
+  const std::regex ceiling(R"(threads 2: x[0-9.]+ of the fastest single thread .*; 2 independent copies at once do x([0-9.]+))");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(log, m, ceiling)) << log;
+  EXPECT_GT(std::stod(m[1]), 0.5) << log;  // two cores together do more than half of one
 }
 
 }  // namespace
