@@ -167,6 +167,69 @@ Classified classify(const fs::path& dir, const SweepOptions& o) {
   return c;
 }
 
+// Mean, sample standard deviation and standard error of the mean.
+struct Moments {
+  std::size_t n = 0;
+  double mean = NAN, sd = NAN, sem = NAN;
+};
+Moments moments(const std::vector<double>& v) {
+  Moments m;
+  m.n = v.size();
+  if (v.empty()) return m;
+  double sum = 0;
+  for (double x : v) sum += x;
+  m.mean = sum / double(v.size());
+  if (v.size() < 2) return m;
+  double ss = 0;
+  for (double x : v) ss += (x - m.mean) * (x - m.mean);
+  m.sd = std::sqrt(ss / double(v.size() - 1));
+  m.sem = m.sd / std::sqrt(double(v.size()));
+  return m;
+}
+
+// With a run.seed axis: one row per setting of the other axes, the seeds'
+// completed points pooled (mean, standard deviation, standard error of the
+// order parameter, the stripe count m* and S_x(m*); the m* and class tallies).
+void write_ensemble(const fs::path& file, const std::vector<Axis>& axes, const std::vector<Point>& pts,
+                    const std::vector<Classified>& res, std::size_t seed_axis) {
+  std::map<std::vector<std::size_t>, std::vector<std::size_t>> groups;  // other axes' indices -> points
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    std::vector<std::size_t> key = pts[i].index;
+    key.erase(key.begin() + std::ptrdiff_t(seed_axis));
+    groups[key].push_back(i);
+  }
+  std::ofstream csv(file);
+  for (std::size_t k = 0; k < axes.size(); ++k)
+    if (k != seed_axis) csv << axes[k].key << ",";
+  csv << "seeds,completed,order_mean,order_sd,order_sem,m_star_mean,m_star_sd,m_star_sem,m_star_tally,"
+         "Sx_peak_mean,Sx_peak_sem,class_tally\n";
+  for (const auto& [key, members] : groups) {
+    std::vector<double> order, mstar, sx;
+    std::map<int, int> mtally;
+    std::map<std::string, int> ctally;
+    for (std::size_t i : members) {
+      const Classified& c = res[i];
+      if (c.status != "completed" || !c.have_state) continue;
+      order.push_back(c.order);
+      mstar.push_back(double(c.m_star));
+      sx.push_back(c.Sx);
+      ++mtally[c.m_star];
+      ++ctally[c.cls.empty() ? "-" : c.cls];
+    }
+    std::size_t a = 0;
+    for (std::size_t k = 0; k < axes.size(); ++k)
+      if (k != seed_axis) csv << axes[k].values[key[a++]] << ",";
+    const Moments o = moments(order), m = moments(mstar), x = moments(sx);
+    std::string mt, ct;
+    for (const auto& [v, count] : mtally) mt += (mt.empty() ? "" : " ") + std::to_string(v) + ":" + std::to_string(count);
+    for (const auto& [v, count] : ctally) ct += (ct.empty() ? "" : " ") + v + ":" + std::to_string(count);
+    char buf[320];
+    std::snprintf(buf, sizeof buf, "%zu,%zu,%.4g,%.3g,%.3g,%.4g,%.3g,%.3g,%s,%.4g,%.3g,%s\n", members.size(), o.n,
+                  o.mean, o.sd, o.sem, m.mean, m.sd, m.sem, mt.c_str(), x.mean, x.sem, ct.c_str());
+    csv << buf;
+  }
+}
+
 void write_montage(const fs::path& file, const std::vector<Axis>& axes, const std::vector<Point>& pts,
                    const std::vector<Classified>& res) {
   const int thumb_w = 320;
@@ -359,12 +422,16 @@ int sweep_command(const SweepOptions& o, const std::string& self_exe) {
     }
   }
   if (axes.size() <= 2) write_montage(out / "phase_diagram.png", axes, pts, res);
+  const auto seed_axis = std::find_if(axes.begin(), axes.end(), [](const Axis& a) { return a.key == "run.seed"; });
+  const bool ensemble = seed_axis != axes.end() && seed_axis->values.size() >= 2;
+  if (ensemble) write_ensemble(out / "ensemble.csv", axes, pts, res, std::size_t(seed_axis - axes.begin()));
   std::size_t ok = 0, refused = 0;
   for (const auto& c : res) {
     ok += c.status == "completed";
     refused += c.status == "refused";
   }
   std::cerr << "wrote " << out.string() << "/{sweep.json,phase_diagram.csv" << (axes.size() <= 2 ? ",phase_diagram.png" : "")
+            << (ensemble ? ",ensemble.csv" : "")
             << "}: " << ok << " of " << pts.size() << " points completed, " << refused << " refused\n";
   return ok + refused == pts.size() ? kExitOk : kExitFailure;
 }

@@ -35,7 +35,10 @@
 // sweep.json (the grid, per-point status), phase_diagram.csv (per point: the
 // grid values, class, order, m_star, Sx_peak, Sy_peak, S_threshold,
 // orientation, structure, sqrt3 peak, psi6, msd, wall time) and phase_diagram.png (a thumbnail of each final state at its
-// place in the grid, labelled with its class).
+// place in the grid, labelled with its class). With a run.seed axis of two
+// or more seeds, also ensemble.csv: per setting of the other axes, the
+// seeds pooled (mean, sd and standard error of the order parameter, of m*
+// and of S_x(m*); tallies of m* and of the classes), for error bars over seeds.
 #pragma once
 
 #include <string>

@@ -4,6 +4,8 @@
 #include "scenario.hpp"
 
 #include <gtest/gtest.h>
+
+#include <cmath>
 #include <nlohmann/json.hpp>
 
 #include <sys/wait.h>
@@ -97,6 +99,38 @@ TEST(Sweep, RunsPointsResumesAndRefusesAnotherSweep) {
   EXPECT_EQ(fs::last_write_time(out / "p000" / "summary.json"), stamp);  // not rerun
   EXPECT_EQ(run_binary(common + " --grid species.small.area_fraction=0.2"), 2);
   EXPECT_EQ(run_binary(common + " --grid no.such_key=1,2"), 2);
+  fs::remove_all(out);
+}
+
+// A run.seed axis pools each setting's seeds into ensemble.csv: the mean and
+// standard error there are those of the points in phase_diagram.csv.
+TEST(Sweep, PoolsSeedsIntoAnEnsemblePerSetting) {
+  const fs::path out = fresh_dir("sweep_ensemble");
+  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
+  ASSERT_EQ(run_binary("sweep " + scen + " --set run.duration=0.3 --set run.dt=4e-5 --window 0.3 --jobs 2"
+                       " --no-progress --grid run.seed=1,2,3 --grid tray.frequency=12,16 --out " + out.string()), 0);
+  const auto points = read_csv(out / "phase_diagram.csv");
+  const auto ens = read_csv(out / "ensemble.csv");
+  ASSERT_EQ(points.size(), 7u);
+  ASSERT_EQ(ens.size(), 3u);
+  ASSERT_EQ(ens[0][0], "tray.frequency");
+  ASSERT_EQ(ens[0][3], "order_mean");
+  ASSERT_EQ(ens[0][5], "order_sem");
+  for (std::size_t row = 1; row <= 2; ++row) {
+    const std::string freq = ens[row][0];
+    std::vector<double> order;
+    for (std::size_t p = 1; p < points.size(); ++p)
+      if (points[p][2] == freq) order.push_back(std::stod(points[p][5]));  // point, run.seed, tray.frequency, status, class, order
+    ASSERT_EQ(order.size(), 3u) << freq;
+    EXPECT_EQ(ens[row][1], "3");
+    EXPECT_EQ(ens[row][2], "3");
+    const double mean = (order[0] + order[1] + order[2]) / 3;
+    double ss = 0;
+    for (double v : order) ss += (v - mean) * (v - mean);
+    const double sem = std::sqrt(ss / 2) / std::sqrt(3.0);
+    EXPECT_NEAR(std::stod(ens[row][3]), mean, 1e-3) << freq;  // phase_diagram.csv rounds to 4 digits
+    EXPECT_NEAR(std::stod(ens[row][5]), sem, 1e-3) << freq;
+  }
   fs::remove_all(out);
 }
 
