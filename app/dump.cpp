@@ -52,6 +52,12 @@ template <class T> T parse_number(const std::string& path, std::size_t line, con
   return v;
 }
 
+std::string token_text(double v) {
+  std::ostringstream o;
+  o << v;
+  return o.str();
+}
+
 }  // namespace
 
 std::vector<DumpFrame> read_dump(const std::string& path) {
@@ -132,7 +138,11 @@ std::vector<DumpFrame> read_dump(const std::string& path) {
       std::map<std::string, int> col;
       std::string name;
       int ncol = 0;
-      while (hs >> name) col[name] = ncol++;
+      std::vector<std::string> names;
+      while (hs >> name) {
+        col[name] = ncol++;
+        names.push_back(name);
+      }
       for (const char* need : {"id", "type", "radius", "x", "y"})
         if (!col.count(need)) bad(path, ln, std::string("ITEM: ATOMS lacks column '") + need + "'");
       const std::size_t n = count;
@@ -146,9 +156,14 @@ std::vector<DumpFrame> read_dump(const std::string& path) {
       const std::size_t first_line = ln + 1 - n;
       for (std::size_t k = 0; k < n; ++k) {
         const std::size_t ln = first_line + k;  // shadows: messages name the atom's line
+        // Token by token, so that nan and inf are read and then refused by name.
         std::istringstream ls(lines[k]);
-        for (int c = 0; c < ncol; ++c)
-          if (!(ls >> v[std::size_t(c)])) bad(path, ln, "expected " + std::to_string(ncol) + " numbers");
+        std::string token;
+        for (int c = 0; c < ncol; ++c) {
+          if (!(ls >> token))
+            bad(path, ln, "expected " + std::to_string(ncol) + " numbers (" + lines[k].substr(0, 60) + ")");
+          v[std::size_t(c)] = parse_number<double>(path, ln, token, names[std::size_t(c)].c_str());
+        }
         const double id = v[std::size_t(col["id"])];
         if (!(id >= 1 && id <= double(n)) || seen[std::size_t(id) - 1])
           bad(path, ln, "atom id must be 1.." + std::to_string(n) + ", each once");
@@ -176,8 +191,10 @@ std::vector<DumpFrame> read_dump(const std::string& path) {
         d.vx[i] = col.count("vx") ? v[std::size_t(col["vx"])] : 0.0;
         d.vy[i] = col.count("vy") ? v[std::size_t(col["vy"])] : 0.0;
         d.fixed[i] = 0;
-        if (!std::isfinite(d.x[i] + d.y[i] + d.vx[i] + d.vy[i]))
-          bad(path, ln, "positions and velocities must be finite");
+        for (const char* c : {"x", "y", "vx", "vy"})
+          if (col.count(c) && !std::isfinite(v[std::size_t(col[c])]))
+            bad(path, ln, std::string(c) + " = " + token_text(v[std::size_t(col[c])]) +
+                              ": positions and velocities must be finite");
       }
       frames.push_back(cur);
       cur = DumpFrame{};

@@ -235,5 +235,27 @@ TEST(Dump, RefusesBoxesThatAreNotATray) {
             path + ":7: expected two finite numbers lo < hi for the y bounds, got '-1e308 1e308'");
 }
 
+// Atom lines are read token by token: a non-number and a NaN or infinite
+// position or velocity are refused by column name, with the file and line.
+TEST(Dump, RefusesAtomLinesByColumn) {
+  const std::string head = "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp ff pp\n0 40\n0 20\n-0.5 0.5\n"
+                           "ITEM: ATOMS id type radius x y vx vy\n";
+  const std::string path = ::testing::TempDir() + "/trayseg_dump_atoms.lammpstrj";
+  auto refusal = [&](const std::string& atom) {
+    { std::ofstream(path) << head << atom; }
+    try {
+      read_dump(path);
+    } catch (const std::runtime_error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(refusal("1 1 0.5 35 5 0 0\n"), "");
+  EXPECT_EQ(refusal("1 1 0.5 nan 5 0 0\n"), path + ":10: x = nan: positions and velocities must be finite");
+  EXPECT_EQ(refusal("1 1 0.5 35 5 0 -inf\n"), path + ":10: vy = -inf: positions and velocities must be finite");
+  EXPECT_EQ(refusal("1 1 0.5 35 five 0 0\n"), path + ":10: y must be a number, got 'five'");
+  EXPECT_EQ(refusal("1 1 0.5 35 5 0\n"), path + ":10: expected 7 numbers (1 1 0.5 35 5 0)");
+}
+
 }  // namespace
 }  // namespace trayseg
