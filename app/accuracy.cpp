@@ -4,6 +4,7 @@
 #include "lammps_peer.hpp"
 #include "initial_state.hpp"
 #include "observables.hpp"
+#include "parallel.hpp"
 #include "plot.hpp"
 #include "run.hpp"
 #include "scenario.hpp"
@@ -11,16 +12,13 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <functional>
 #include <iostream>
-#include <mutex>
 #include <sstream>
-#include <thread>
 
 namespace trayseg::accuracy {
 
@@ -484,30 +482,10 @@ struct Job {
 
 // Runs the jobs on `threads` workers; each job writes only its own slot.
 void run_jobs(std::vector<Job>& jobs, int threads, bool progress) {
-  std::atomic<std::size_t> next{0}, done{0};
-  std::mutex io;
-  std::exception_ptr failure;
-  auto worker = [&]() {
-    for (;;) {
-      const std::size_t i = next++;
-      if (i >= jobs.size()) return;
-      try {
-        jobs[i].run();
-      } catch (...) {
-        std::lock_guard<std::mutex> l(io);
-        if (!failure) failure = std::current_exception();
-      }
-      const std::size_t n = ++done;
-      if (progress) {
-        std::lock_guard<std::mutex> l(io);
-        std::fprintf(stderr, "  [%zu/%zu] %s\n", n, jobs.size(), jobs[i].what.c_str());
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, threads); ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
-  if (failure) std::rethrow_exception(failure);
+  parallel_for(jobs.size(), threads, [&](std::size_t i) { jobs[i].run(); },
+               [&](std::size_t i, std::size_t n) {
+                 if (progress) std::fprintf(stderr, "  [%zu/%zu] %s\n", n, jobs.size(), jobs[i].what.c_str());
+               });
 }
 
 std::string csv_num(double v) { return std::isfinite(v) ? fmt(v, "%.8g") : std::string(""); }

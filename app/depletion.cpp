@@ -3,21 +3,19 @@
 #include "analysis.hpp"
 #include "initial_state.hpp"
 #include "observables.hpp"
+#include "parallel.hpp"
 #include "plot.hpp"
 #include "run.hpp"
 
 #include <nlohmann/json.hpp>
 
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <mutex>
 #include <sstream>
-#include <thread>
 
 namespace trayseg {
 
@@ -165,27 +163,21 @@ int depletion_command(const DepletionOptions& o) {
 
   const int workers = std::max(1, std::min<int>(resolve_threads(o.threads), int(gaps.size())));
   std::vector<GapResult> res(gaps.size());
-  std::atomic<std::size_t> next{0}, done{0};
-  std::mutex io;
-  auto work = [&] {
-    for (std::size_t k; (k = next.fetch_add(1)) < gaps.size();) {
-      try {
-        res[k] = run_gap(s, gaps[k], o.equilibrate, o.blocks);
-      } catch (const std::exception& e) {
-        res[k].error = e.what();
-      }
-      const std::size_t d = done.fetch_add(1) + 1;
-      if (o.progress) {
-        std::lock_guard<std::mutex> lock(io);
-        std::fprintf(stderr, "depletion: gap %.3f cm: F = %+.4f +- %.4f dyn  (%zu/%zu, %.0f s)\n", gaps[k],
-                     res[k].force, res[k].force_err, d, gaps.size(),
-                     std::chrono::duration<double>(clock::now() - t0).count());
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int w = 0; w < workers; ++w) pool.emplace_back(work);
-  for (auto& t : pool) t.join();
+  parallel_for(
+      gaps.size(), workers,
+      [&](std::size_t k) {
+        try {
+          res[k] = run_gap(s, gaps[k], o.equilibrate, o.blocks);
+        } catch (const std::exception& e) {
+          res[k].error = e.what();
+        }
+      },
+      [&](std::size_t k, std::size_t d) {
+        if (o.progress)
+          std::fprintf(stderr, "depletion: gap %.3f cm: F = %+.4f +- %.4f dyn  (%zu/%zu, %.0f s)\n", gaps[k],
+                       res[k].force, res[k].force_err, d, gaps.size(),
+                       std::chrono::duration<double>(clock::now() - t0).count());
+      });
   for (std::size_t k = 0; k < gaps.size(); ++k)
     if (!res[k].error.empty()) {
       std::cerr << "error: gap " << gaps[k] << " cm: " << res[k].error << "\n";

@@ -3,11 +3,11 @@
 #include "contact_law.hpp"
 #include "guard.hpp"
 #include "initial_state.hpp"
+#include "parallel.hpp"
 #include "run.hpp"
 #include "scenario.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -15,9 +15,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
-#include <mutex>
 #include <sstream>
-#include <thread>
 
 namespace trayseg::stability {
 
@@ -352,23 +350,13 @@ std::vector<Row> run_cases(const Options& o) {
     if (selected(o.only, c.name))
       for (const auto& v : c.variants) work.push_back({&c, &v});
   std::vector<Row> rows(work.size());
-  std::atomic<std::size_t> next{0};
-  std::mutex io;
-  auto worker = [&]() {
-    for (;;) {
-      const std::size_t i = next++;
-      if (i >= work.size()) return;
-      rows[i] = run_variant(*work[i].first, *work[i].second, o.quick);
-      if (o.progress) {
-        std::lock_guard<std::mutex> l(io);
-        std::fprintf(stderr, "  %s %s (%s): %s%s\n", rows[i].case_name.c_str(), rows[i].backend.c_str(),
-                     rows[i].setting.c_str(), rows[i].status.c_str(), met(rows[i]) ? "" : "  (NOT AS EXPECTED)");
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int t = 0; t < std::max(1, o.jobs); ++t) pool.emplace_back(worker);
-  for (auto& t : pool) t.join();
+  parallel_for(work.size(), o.jobs, [&](std::size_t i) { rows[i] = run_variant(*work[i].first, *work[i].second, o.quick); },
+               [&](std::size_t i, std::size_t) {
+                 if (o.progress)
+                   std::fprintf(stderr, "  %s %s (%s): %s%s\n", rows[i].case_name.c_str(), rows[i].backend.c_str(),
+                                rows[i].setting.c_str(), rows[i].status.c_str(),
+                                met(rows[i]) ? "" : "  (NOT AS EXPECTED)");
+               });
   return rows;
 }
 
