@@ -123,7 +123,7 @@ class BlobWriter {
     const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
     bytes_.insert(bytes_.end(), p, p + sizeof(T));
   }
-  template <class T> void put(const std::vector<T>& v) {
+  template <class T, class A> void put(const std::vector<T, A>& v) {
     put(std::uint64_t(v.size()));
     const auto* p = reinterpret_cast<const std::uint8_t*>(v.data());
     bytes_.insert(bytes_.end(), p, p + sizeof(T) * v.size());
@@ -138,7 +138,7 @@ class BlobReader {
  public:
   explicit BlobReader(const std::vector<std::uint8_t>& b) : b_(b) {}
   template <class T> void get(T& v) { copy(&v, sizeof(T)); }
-  template <class T> void get(std::vector<T>& v) {
+  template <class T, class A> void get(std::vector<T, A>& v) {
     std::uint64_t n = 0;
     get(n);
     if (n > (b_.size() - pos_) / sizeof(T)) throw std::runtime_error("checkpoint blob: vector longer than the data");
@@ -146,7 +146,7 @@ class BlobReader {
     copy(v.data(), sizeof(T) * n);
   }
   // Same as get, and the size must equal `n` (a state of another size is refused).
-  template <class T> void get_sized(std::vector<T>& v, std::size_t n) {
+  template <class T, class A> void get_sized(std::vector<T, A>& v, std::size_t n) {
     get(v);
     if (v.size() != n) throw std::runtime_error("checkpoint blob: holds " + std::to_string(v.size()) +
                                                 " discs, this backend has " + std::to_string(n));

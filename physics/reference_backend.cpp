@@ -70,6 +70,23 @@ class SpinBarrier {
                 "the futex needs a plain int");
 };
 
+// Arrays that two threads write side by side start on a cache line (64 B),
+// so that with thread ranges split at multiples of 8 discs no line holds
+// discs of two threads (a line both write every step would bounce between
+// the cores).
+template <class T> struct CacheAligned {
+  using value_type = T;
+  static constexpr std::align_val_t kAlign{64};
+  CacheAligned() = default;
+  template <class U> CacheAligned(const CacheAligned<U>&) {}
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlign)); }
+  void deallocate(T* p, std::size_t) { ::operator delete(p, kAlign); }
+  template <class U> bool operator==(const CacheAligned<U>&) const { return true; }
+  template <class U> bool operator!=(const CacheAligned<U>&) const { return false; }
+};
+using Doubles = std::vector<double, CacheAligned<double>>;
+constexpr std::size_t kDiscsPerLine = 64 / sizeof(double);
+
 class ReferenceBackend final : public Backend {
  public:
   ReferenceBackend(const Model& m, const DiscState& init, const BackendOptions& opt)
@@ -79,7 +96,10 @@ class ReferenceBackend final : public Backend {
     threads_ = std::max(1, std::min<int>(opt.threads, int(n / 64) + 1));
     share_.assign(std::size_t(threads_), 1.0 / threads_);
     busy_.resize(std::size_t(threads_));
-    x_ = init.x; y_ = init.y; vx_ = init.vx; vy_ = init.vy;
+    x_.assign(init.x.begin(), init.x.end());
+    y_.assign(init.y.begin(), init.y.end());
+    vx_.assign(init.vx.begin(), init.vx.end());
+    vy_.assign(init.vy.begin(), init.vy.end());
     xn_ = x_; yn_ = y_; vxn_ = vx_; vyn_ = vy_;
     species_ = init.species; fixed_ = init.fixed;
     radius_.resize(n);
@@ -216,7 +236,7 @@ class ReferenceBackend final : public Backend {
       throw std::runtime_error("checkpoint blob: holds " + std::to_string(n) + " discs, this backend has " +
                                std::to_string(x_.size()));
     r.get(step); r.get(diag_step);
-    std::vector<double> v[13];
+    Doubles v[13];
     for (auto& a : v) r.get_sized(a, n);
     std::vector<std::uint8_t> fixed, species;
     std::vector<std::uint32_t> id;
@@ -240,7 +260,7 @@ class ReferenceBackend final : public Backend {
         if (k >= n || seen[k]++) throw std::runtime_error("checkpoint blob: bad disc numbering");
     }
     step_ = step; diag_step_ = diag_step;
-    std::vector<double>* dst[] = {&x_, &y_, &vx_, &vy_, &fx_, &fy_, &x0_, &y0_, &wall_bottom_, &wall_top_,
+    Doubles* dst[] = {&x_, &y_, &vx_, &vy_, &fx_, &fy_, &x0_, &y0_, &wall_bottom_, &wall_top_,
                                   &fixed_ix_, &fixed_iy_, &radius_};
     for (int k = 0; k < 13; ++k) dst[k]->swap(v[k]);
     fixed_.swap(fixed);
@@ -286,8 +306,7 @@ class ReferenceBackend final : public Backend {
   struct View {
     double *x, *y, *vx, *vy;
   };
-  static View view(std::vector<double>& x, std::vector<double>& y, std::vector<double>& vx,
-                   std::vector<double>& vy) {
+  static View view(Doubles& x, Doubles& y, Doubles& vx, Doubles& vy) {
     return {x.data(), y.data(), vx.data(), vy.data()};
   }
   View current() { return view(x_, y_, vx_, vy_); }
@@ -407,7 +426,8 @@ class ReferenceBackend final : public Backend {
     int next = 1;
     for (std::size_t i = 0; i < n && next < threads_; ++i) {
       acc += double(nl_.end(i) - nl_.begin(i)) + kDiscWork;
-      if (acc >= target) {
+      // Only after a whole cache line of discs (see CacheAligned).
+      if (acc >= target && (i + 1) % kDiscsPerLine == 0) {
         split_[std::size_t(next)] = i + 1;
         target += total * share_[std::size_t(next++)];
       }
@@ -513,10 +533,10 @@ class ReferenceBackend final : public Backend {
   Model m_;
   BackendOptions opt_;
   TrayBath bath_;
-  std::vector<double> x_, y_, vx_, vy_;      // state at the current step (cm, cm/s)
-  std::vector<double> xn_, yn_, vxn_, vyn_;  // the second buffer, written by the next step
-  std::vector<double> fx_, fy_, radius_, x0_, y0_;
-  std::vector<double> wall_bottom_, wall_top_, fixed_ix_, fixed_iy_;  // impulses (dyn s)
+  Doubles x_, y_, vx_, vy_;      // state at the current step (cm, cm/s)
+  Doubles xn_, yn_, vxn_, vyn_;  // the second buffer, written by the next step
+  Doubles fx_, fy_, radius_, x0_, y0_;
+  Doubles wall_bottom_, wall_top_, fixed_ix_, fixed_iy_;  // impulses (dyn s)
   std::vector<std::uint8_t> species_, fixed_;
   std::vector<std::uint32_t> id_;    // internal index -> the caller's disc number
   std::vector<std::uint32_t> slot_;  // the caller's disc number -> internal index
