@@ -8,13 +8,14 @@
 #include <sched.h>
 
 #include <algorithm>
-#include <chrono>
 #include <atomic>
-#include <functional>
-#include <thread>
+#include <chrono>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <map>
+#include <memory>
+#include <thread>
 
 namespace trayseg {
 namespace {
