@@ -208,6 +208,17 @@ TEST(Dump, WriteThenReadIsExact) {
   EXPECT_EQ(frames[1].discs.species, a.species);
 }
 
+// read_dump's refusal of a file holding `text` ("" = read without one).
+std::string dump_refusal(const std::string& path, const std::string& text) {
+  { std::ofstream(path) << text; }
+  try {
+    read_dump(path);
+  } catch (const std::runtime_error& e) {
+    return std::string(e.what());
+  }
+  return std::string();
+}
+
 // Dumps that are not tray states are refused with the file and line: x not
 // periodic (its positions would come back wrapped), and bounds lines that are
 // not exactly "lo hi" (fuzz_dump found both: "pp\x9dff" and "0 4g0").
@@ -215,15 +226,7 @@ TEST(Dump, RefusesBoxesThatAreNotATray) {
   const std::string head = "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n1\n";
   const std::string atoms = "ITEM: ATOMS id type radius x y vx vy\n1 1 0.5 35 5 0 0\n";
   const std::string path = ::testing::TempDir() + "/trayseg_dump_box.lammpstrj";
-  auto refusal = [&](const std::string& box) {
-    { std::ofstream(path) << head << box << atoms; }
-    try {
-      read_dump(path);
-    } catch (const std::runtime_error& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto refusal = [&](const std::string& box) { return dump_refusal(path, head + box + atoms); };
   EXPECT_EQ(refusal("ITEM: BOX BOUNDS pp ff pp\n0 40\n0 20\n-0.5 0.5\n"), "");
   EXPECT_EQ(refusal("ITEM: BOX BOUNDS ff ff pp\n0 40\n0 20\n-0.5 0.5\n"),
             path + ":5: x boundary is 'ff'; a tray is periodic in x (pp)");
@@ -241,15 +244,7 @@ TEST(Dump, RefusesAtomLinesByColumn) {
   const std::string head = "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp ff pp\n0 40\n0 20\n-0.5 0.5\n"
                            "ITEM: ATOMS id type radius x y vx vy\n";
   const std::string path = ::testing::TempDir() + "/trayseg_dump_atoms.lammpstrj";
-  auto refusal = [&](const std::string& atom) {
-    { std::ofstream(path) << head << atom; }
-    try {
-      read_dump(path);
-    } catch (const std::runtime_error& e) {
-      return std::string(e.what());
-    }
-    return std::string();
-  };
+  auto refusal = [&](const std::string& atom) { return dump_refusal(path, head + atom); };
   EXPECT_EQ(refusal("1 1 0.5 35 5 0 0\n"), "");
   EXPECT_EQ(refusal("1 1 0.5 nan 5 0 0\n"), path + ":10: x = nan: positions and velocities must be finite");
   EXPECT_EQ(refusal("1 1 0.5 35 5 0 -inf\n"), path + ":10: vy = -inf: positions and velocities must be finite");
