@@ -52,6 +52,17 @@ template <class T> T parse_number(const std::string& path, std::size_t line, con
   return v;
 }
 
+// One number of an atom line. Out of range is no refusal here: an
+// underflow reads as the tiny value it is, an overflow as inf, which the
+// checks of each column then refuse by name.
+double parse_value(const std::string& path, std::size_t line, const std::string& token, const std::string& column) {
+  const char* b = token.c_str();
+  char* e = nullptr;
+  const double v = std::strtod(b, &e);
+  if (e == b || *e != '\0') bad(path, line, column + " must be a number, got '" + token.substr(0, 40) + "'");
+  return v;
+}
+
 std::string token_text(double v) {
   std::ostringstream o;
   o << v;
@@ -162,7 +173,7 @@ std::vector<DumpFrame> read_dump(const std::string& path) {
         for (int c = 0; c < ncol; ++c) {
           if (!(ls >> token))
             bad(path, ln, "expected " + std::to_string(ncol) + " numbers (" + lines[k].substr(0, 60) + ")");
-          v[std::size_t(c)] = parse_number<double>(path, ln, token, names[std::size_t(c)].c_str());
+          v[std::size_t(c)] = parse_value(path, ln, token, names[std::size_t(c)]);
         }
         const double id = v[std::size_t(col["id"])];
         if (!(id >= 1 && id <= double(n)) || seen[std::size_t(id) - 1])

@@ -246,6 +246,8 @@ TEST(Dump, RefusesAtomLinesByColumn) {
   const std::string path = ::testing::TempDir() + "/trayseg_dump_atoms.lammpstrj";
   auto refusal = [&](const std::string& atom) { return dump_refusal(path, head + atom); };
   EXPECT_EQ(refusal("1 1 0.5 35 5 0 0\n"), "");
+  EXPECT_EQ(refusal("1 1 0.5 35 5 1e-320 0\n"), "");  // a subnormal speed is a speed
+  EXPECT_EQ(refusal("1 1 0.5 35 5 1e999 0\n"), path + ":10: vx = inf: positions and velocities must be finite");
   EXPECT_EQ(refusal("1 1 0.5 nan 5 0 0\n"), path + ":10: x = nan: positions and velocities must be finite");
   EXPECT_EQ(refusal("1 1 0.5 35 5 0 -inf\n"), path + ":10: vy = -inf: positions and velocities must be finite");
   EXPECT_EQ(refusal("1 1 0.5 35 five 0 0\n"), path + ":10: y must be a number, got 'five'");
