@@ -32,7 +32,12 @@ void write_dump_frame(std::ostream& out, double time, std::uint64_t step, double
 
 namespace {
 
-[[noreturn]] void bad(const std::string& path, std::size_t line, const std::string& what) {
+// The refusal names the file and line. Bytes of the input quoted in `what`
+// are shown as '?' where they are control characters: a NUL, say, would
+// cut the message short.
+[[noreturn]] void bad(const std::string& path, std::size_t line, std::string what) {
+  for (char& c : what)
+    if ((unsigned char)c < 0x20 || c == 0x7f) c = '?';
   throw std::runtime_error(path + ":" + std::to_string(line) + ": " + what);
 }
 

@@ -252,6 +252,11 @@ TEST(Dump, RefusesAtomLinesByColumn) {
   EXPECT_EQ(refusal("1 1 0.5 35 5 0 -inf\n"), path + ":10: vy = -inf: positions and velocities must be finite");
   EXPECT_EQ(refusal("1 1 0.5 35 five 0 0\n"), path + ":10: y must be a number, got 'five'");
   EXPECT_EQ(refusal("1 1 0.5 35 5 0\n"), path + ":10: expected 7 numbers (1 1 0.5 35 5 0)");
+  // A control character quoted from the input shows as '?': a NUL in a
+  // column name (fuzz_dump found it) must not cut the message short.
+  std::string nul_head = head;
+  nul_head.replace(nul_head.find(" vx "), 4, std::string(" v\0x ", 5));
+  EXPECT_EQ(dump_refusal(path, nul_head + "1 1 0.5 35 5 five 0\n"), path + ":10: v?x must be a number, got 'five'");
 }
 
 }  // namespace
