@@ -261,7 +261,7 @@ class ReferenceBackend final : public Backend {
     }
     step_ = step; diag_step_ = diag_step;
     Doubles* dst[] = {&x_, &y_, &vx_, &vy_, &fx_, &fy_, &x0_, &y0_, &wall_bottom_, &wall_top_,
-                                  &fixed_ix_, &fixed_iy_, &radius_};
+                      &fixed_ix_, &fixed_iy_, &radius_};
     for (int k = 0; k < 13; ++k) dst[k]->swap(v[k]);
     fixed_.swap(fixed);
     species_.swap(species);
