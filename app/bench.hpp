@@ -1,8 +1,9 @@
 // `trayseg bench`: particle-steps per second of a backend on a scenario, on
 // 1 and 2 threads, with a hash that shows every thread count computed the same bits.
-// One thread pinned to each core in turn measures what the cores themselves
-// allow: on a shared machine one core is often slower than the other (its
-// host sibling is busy), and n threads can then never reach n times one.
+// What the machine itself allows is measured too: one thread pinned to each
+// core in turn, and independent single-thread copies at once, one per core
+// (the ceiling no threaded code can beat). On a shared machine one core is
+// often slower than the other, and n threads can then never reach n times one.
 #pragma once
 
 #include <string>
