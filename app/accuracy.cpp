@@ -1,8 +1,9 @@
 #include "accuracy.hpp"
 
 #include "guard.hpp"
-#include "lammps_peer.hpp"
 #include "initial_state.hpp"
+#include "lammps_peer.hpp"
+#include "moments.hpp"
 #include "observables.hpp"
 #include "parallel.hpp"
 #include "plot.hpp"
@@ -272,13 +273,12 @@ Statistical ensemble(const std::vector<StatRun>& runs) {
   for (const auto& r : runs) (r.ok ? ok.push_back(&r) : void(++e.failed));
   e.runs = int(ok.size());
   if (ok.empty()) return e;
-  const double n = double(ok.size());
   auto mean_se = [&](auto get, double& mean, double& se) {
-    double s = 0, s2 = 0;
-    for (const auto* r : ok) s += get(*r);
-    mean = s / n;
-    for (const auto* r : ok) s2 += (get(*r) - mean) * (get(*r) - mean);
-    se = ok.size() > 1 ? std::sqrt(s2 / (n - 1) / n) : kNaN;
+    std::vector<double> v;
+    for (const auto* r : ok) v.push_back(get(*r));
+    const Moments m = moments(v);
+    mean = m.mean;
+    se = m.sem;
   };
   for (int sp = 0; sp < kSpeciesCount; ++sp)
     mean_se([sp](const StatRun& r) { return r.kT[std::size_t(sp)]; }, e.kT[std::size_t(sp)], e.kT_se[std::size_t(sp)]);
@@ -293,6 +293,98 @@ Statistical ensemble(const std::vector<StatRun>& runs) {
     e.g[k] = m;
     e.g_se[k] = se;
   }
+  return e;
+}
+
+// ---- segregation after a fixed time ------------------------------------------
+
+Setting parse_setting(const std::string& spec) {
+  const auto bad = [&](const std::string& why) {
+    return std::invalid_argument("--segregation " + spec + ": " + why +
+                                 "; allowed: reference:DT or box2d:DT:ITERATIONS:SUBSTEPS (DT in s), "
+                                 "e.g. reference:6e-6 box2d:1e-3:8:1");
+  };
+  std::vector<std::string> part;
+  std::size_t from = 0;
+  for (std::size_t at; (at = spec.find(':', from)) != std::string::npos; from = at + 1) part.push_back(spec.substr(from, at - from));
+  part.push_back(spec.substr(from));
+  auto number = [&](const std::string& t, const char* what) {
+    std::size_t used = 0;
+    double v = kNaN;
+    try {
+      v = std::stod(t, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (t.empty() || used != t.size() || !std::isfinite(v)) throw bad(std::string("'") + t + "' is not a number (" + what + ")");
+    return v;
+  };
+  auto count = [&](const std::string& t, const char* what) {
+    const double v = number(t, what);
+    if (v != std::floor(v) || v < 1 || v > 100) throw bad(std::string(what) + " " + t + " is not a whole number in 1..100");
+    return int(v);
+  };
+  Setting s;
+  s.backend = part[0];
+  if (s.backend == "reference" && part.size() == 2) {
+    s.dt = number(part[1], "dt");
+  } else if (s.backend == "box2d" && part.size() == 4) {
+    s.dt = number(part[1], "dt");
+    s.velocity_iterations = count(part[2], "velocity iterations");
+    s.substeps = count(part[3], "sub-steps");
+  } else if (s.backend == "lammps") {
+    throw bad("LAMMPS rows run as exported decks; their segregation is not measured");
+  } else {
+    throw bad("not a setting");
+  }
+  if (!(s.dt > 0)) throw bad("dt must be > 0 (s)");
+  return s;
+}
+
+SegregationRun measure_segregation_run(const Setting& s, const Model& scene, const DiscState& init, double duration) {
+  Model m = scene;
+  m.dt = s.dt;
+  SegregationRun r;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto b = make_setting_backend(s, m, init);
+  const std::uint64_t end = std::max<std::uint64_t>(1, std::uint64_t(std::llround(duration / s.dt)));
+  const std::uint64_t chunk = std::max<std::uint64_t>(1, std::uint64_t(std::llround(1.0 / s.dt)));  // 1 s of tray time
+  const GuardLimits limits = guard_limits(0.0);
+  DiscState st;
+  while (b->step_count() < end) {  // checked every simulated second: a blow-up stops the run early
+    b->advance(std::min(chunk, end - b->step_count()));
+    b->read_state(st);
+    if (auto trip = check_state(st, m, b->name(), limits)) {
+      r.ok = false;
+      r.failure = describe(*trip, st, b->step_count(), b->time(), b->name());
+      return r;
+    }
+  }
+  r.order = segregation_order(st, m.Lx, m.Ly).order;
+  r.m_star = stripe_pattern(big_structure_factor(st, m.Lx, m.Ly), m.Lx).m_star;
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+SegregationEnsemble segregation_ensemble(const std::vector<SegregationRun>& runs) {
+  SegregationEnsemble e;
+  std::vector<double> order, mstar, wall;
+  for (const auto& r : runs) {
+    if (!r.ok) {
+      ++e.failed;
+      continue;
+    }
+    order.push_back(r.order);
+    mstar.push_back(double(r.m_star));
+    wall.push_back(r.wall_s);
+  }
+  e.wall_s = moments(wall).mean;
+  e.runs = int(order.size());
+  const Moments o = moments(order), ms = moments(mstar);
+  e.order = o.mean;
+  e.order_se = o.sem;
+  e.m_star = ms.mean;
+  e.m_star_se = ms.sem;
   return e;
 }
 
@@ -331,10 +423,14 @@ Cost measure_cost(const Setting& s, const Model& scene, const DiscState& warm, d
 // ---- errors -------------------------------------------------------------------
 
 const char* observable_name(int o) {
-  static const char* n[] = {"free_amplitude", "free_phase", "restitution", "contact_time", "chain",
-                            "kT_big",         "kT_small",   "wall_pressure", "gr_distance"};
+  static const char* n[] = {"free_amplitude", "free_phase",  "restitution",       "contact_time",
+                            "chain",          "kT_big",      "kT_small",          "wall_pressure",
+                            "gr_distance",    "segregation_order", "stripe_count"};
+  static_assert(sizeof n / sizeof n[0] == kObservableCount);
   return o >= 0 && o < kObservableCount ? n[o] : "?";
 }
+
+bool measured_at_chosen_settings(int o) { return o == kSegregationOrder || o == kStripeCount; }
 
 std::array<double, kObservableCount> default_tolerances() {
   std::array<double, kObservableCount> t{};
@@ -347,10 +443,12 @@ std::array<double, kObservableCount> default_tolerances() {
   t[kKTSmall] = 0.03;
   t[kWallPressure] = 0.05;    // 5% of the pressure
   t[kGrDistance] = 0.05;      // relative L2 distance between g(r) curves
+  t[kSegregationOrder] = 0.02;  // order parameter (0 mixed, 1 segregated): about the sd of one run at 100 s
+  t[kStripeCount] = 0.5;      // stripe pairs: half a pair on average
   return t;
 }
 
-AccuracyRow make_row(const Measurement& m, const Measurement& ref) {
+AccuracyRow make_row(const Measurement& m, const Measurement& ref, const Measurement* seg_base) {
   AccuracyRow row;
   row.setting = m.setting;
   row.cost = m.cost;
@@ -407,6 +505,16 @@ AccuracyRow make_row(const Measurement& m, const Measurement& ref) {
       row.error_bar[kGrDistance] = den > 0 ? std::sqrt(noise / den) : kNaN;
     }
   }
+  if (m.seg && m.seg->failed > 0) {  // a run that blew up: the setting fails these observables
+    row.error[kSegregationOrder] = row.error[kStripeCount] = std::numeric_limits<double>::infinity();
+  } else if (seg_base && m.seg && seg_base->seg && m.seg->runs > 0 && seg_base->seg->runs > 0) {
+    const SegregationEnsemble &s = *m.seg, &q = *seg_base->seg;
+    auto bar = [](double a, double b) { return std::hypot(std::isfinite(a) ? a : 0.0, std::isfinite(b) ? b : 0.0); };
+    row.error[kSegregationOrder] = std::fabs(s.order - q.order);
+    row.error_bar[kSegregationOrder] = bar(s.order_se, q.order_se);
+    row.error[kStripeCount] = std::fabs(s.m_star - q.m_star);
+    row.error_bar[kStripeCount] = bar(s.m_star_se, q.m_star_se);
+  }
   if (!m.cost.stable) row.error.fill(kNaN);  // an unstable setting has no meaningful error
   return row;
 }
@@ -458,8 +566,11 @@ Recommendation recommend(const std::vector<AccuracyRow>& rows, const std::string
     const auto& r = rows[i];
     if (r.setting.backend != backend || !r.cost.stable || !std::isfinite(r.cost.wall_per_sim_s)) continue;
     std::vector<int> failed;
-    for (int o = 0; o < kObservableCount; ++o)
-      if (measured[std::size_t(o)] && !(r.error[std::size_t(o)] <= tol[std::size_t(o)])) failed.push_back(o);
+    for (int o = 0; o < kObservableCount; ++o) {
+      const double e = r.error[std::size_t(o)];
+      if (measured_at_chosen_settings(o) && std::isnan(e)) continue;
+      if (measured[std::size_t(o)] && !(e <= tol[std::size_t(o)])) failed.push_back(o);
+    }
     const bool better = best.row < 0 || failed.size() < best_fails ||
                         (failed.size() == best_fails && r.cost.wall_per_sim_s < rows[std::size_t(best.row)].cost.wall_per_sim_s);
     if (better) {
@@ -516,6 +627,13 @@ void write_measurements(const fs::path& file, const std::vector<Measurement>& ms
         << l << "wall_pressure_se," << csv_num(m.stat->pressure_se) << ",dyn/cm\n"
         << l << "stat_runs_ok," << m.stat->runs << ",1\n" << l << "stat_runs_failed," << m.stat->failed << ",1\n";
     }
+    if (m.seg) {
+      f << l << "segregation_order," << csv_num(m.seg->order) << ",1\n"
+        << l << "segregation_order_se," << csv_num(m.seg->order_se) << ",1\n"
+        << l << "m_star," << csv_num(m.seg->m_star) << ",stripe pairs\n"
+        << l << "m_star_se," << csv_num(m.seg->m_star_se) << ",stripe pairs\n"
+        << l << "segregation_runs_ok," << m.seg->runs << ",1\n" << l << "segregation_runs_failed," << m.seg->failed << ",1\n";
+    }
     f << l << "particle_steps_per_s," << csv_num(m.cost.particle_steps_per_s) << ",1/s\n"
       << l << "wall_per_sim_s," << csv_num(m.cost.wall_per_sim_s) << ",1\n"
       << l << "stable," << (m.cost.stable ? 1 : 0) << ",1\n";
@@ -558,6 +676,7 @@ std::string convergence_section(const std::vector<Measurement>& ref_ladder, cons
      << ", free-disc velocity amplitude (eq. 5) max relative " << fmt(free_exact, "%.2e") << ".\n\n";
   md << "Largest reference dt with the error within 1% (phase: 0.01 rad), on the ladder:\n\n| observable | largest dt passing (s) | first dt failing (s) |\n|---|---|---|\n";
   for (int o = 0; o < kObservableCount; ++o) {
+    if (measured_at_chosen_settings(o)) continue;  // not against the converged reference: its own section
     double pass = kNaN, fail = kNaN;
     for (const auto& r : ref_rows) {  // ascending dt
       const double err = r.error[std::size_t(o)];
@@ -619,7 +738,7 @@ std::string plot_script(const std::vector<AccuracyRow>& rows) {
        "set terminal pngcairo size 1400,900 font ',10'\nset output 'speed_vs_error.png'\n"
        "set termoption noenhanced\nset datafile separator ','\nset logscale xy\nset key outside right top\n"
        "set xlabel 'cost: wall seconds per simulated second (one thread, 993 discs)'\n"
-       "set ylabel 'error against the converged reference (relative; phase in rad)'\n"
+       "set ylabel 'error against the converged reference (relative; phase in rad; segregation against its baseline)'\n"
        "set title 'trayseg accuracy: error against cost; lines join each backend''s Pareto front'\n"
        "sel(b,o,p) = (strcol(1) eq b && strcol(6) eq o && (p == 0 || column(12) == 1) && column(7) > 0) ? column(7) : NaN\n";
   g << "plot ";
@@ -688,9 +807,63 @@ std::string peer_section(const std::vector<AccuracyRow>& rows, const std::string
   return md.str();
 }
 
+// One row per segregation setting and seed.
+void write_segregation_runs(const fs::path& file, const std::vector<Setting>& settings,
+                            const std::vector<std::vector<SegregationRun>>& runs, int first_seed) {
+  std::ofstream f(file);
+  f << "setting,seed,ok,order,m_star,wall_s,failure\n";
+  for (std::size_t j = 0; j < settings.size(); ++j)
+    for (std::size_t k = 0; k < runs[j].size(); ++k) {
+      const SegregationRun& r = runs[j][k];
+      std::string why = r.failure;
+      for (char& c : why)
+        if (c == '"' || c == '\n') c = '\'';
+      f << "\"" << settings[j].label() << "\"," << first_seed + int(k) << "," << (r.ok ? 1 : 0) << ","
+        << csv_num(r.order) << "," << (r.ok ? std::to_string(r.m_star) : std::string()) << "," << csv_num(r.wall_s)
+        << ",\"" << why << "\"\n";
+    }
+}
+
+// The segregation stage's table, or how to switch it on.
+std::string segregation_section(const std::vector<Measurement>& ms, const std::vector<AccuracyRow>& rows,
+                                const std::vector<std::size_t>& seg_rows, const AccuracyOptions& o) {
+  std::ostringstream md;
+  const SegregationStage& g = o.segregation;
+  if (seg_rows.empty()) {
+    md << "Not measured in this run. `--segregation reference:6e-6 reference:2.5e-5 box2d:1e-3:8:1` measures the "
+          "order parameter and the stripe count after `--segregation-time` (100 s) over `--segregation-seeds` (8) "
+          "seeds at those settings; the first is the baseline. It costs hours: see docs/accuracy.md.\n";
+    return md.str();
+  }
+  const Measurement& base = ms[seg_rows.front()];
+  const double conv_cost = ms.front().cost.wall_per_sim_s;
+  md << "Order parameter and stripe count m* of the end state after " << fmt(g.duration, "%g") << " s, seeds "
+     << g.first_seed << ".." << g.first_seed + g.seeds - 1 << " (each from its own packed state). Errors against the "
+     << "baseline " << base.setting.label() << " (the first --segregation setting), not against the converged "
+     << "reference: one such run at " << ms.front().setting.label() << " would take about "
+     << fmt(conv_cost * g.duration, "%.3g") << " wall s at its measured cost. Measured wall times include whatever else "
+     << "ran at once (--jobs). Per-seed values: segregation.csv.\n\n";
+  md << "| setting | runs ok / failed | order parameter (mean +- s.e.) | m* (mean +- s.e.) | segregation_order error | "
+        "stripe_count error | wall s per run, from its cost / measured (mean) |\n|---|---|---|---|---|---|---|\n";
+  for (std::size_t i : seg_rows) {
+    const Measurement& m = ms[i];
+    const AccuracyRow& r = rows[i];
+    const SegregationEnsemble& e = *m.seg;
+    auto err = [&](int k) {
+      const double v = r.error[std::size_t(k)], b = r.error_bar[std::size_t(k)];
+      return std::isfinite(v) ? fmt(v, "%.3g") + " +- " + fmt(b, "%.2g") : std::string(std::isinf(v) ? "runs failed" : "");
+    };
+    md << "| " << m.setting.label() << " | " << e.runs << " / " << e.failed << " | " << fmt(e.order, "%.4f") << " +- "
+       << fmt(e.order_se, "%.4f") << " | " << fmt(e.m_star, "%.2f") << " +- " << fmt(e.m_star_se, "%.2f") << " | "
+       << err(kSegregationOrder) << " | " << err(kStripeCount) << " | " << fmt(m.cost.wall_per_sim_s * g.duration, "%.3g")
+       << " / " << fmt(e.wall_s, "%.3g") << " |\n";
+  }
+  return md.str();
+}
+
 std::string markdown(const std::vector<AccuracyRow>& rows, const std::array<double, kObservableCount>& tol,
-                     const AccuracyOptions& o, const std::string& convergence, double wall_total,
-                     const std::string& lammps_note) {
+                     const AccuracyOptions& o, const std::string& convergence, const std::string& segregation,
+                     double wall_total, const std::string& lammps_note) {
   std::ostringstream md;
   md << "# Speed against error\n\nScene for cost and statistics: " << o.scenario
      << ". Cost on one thread, all settings timed one after the other in this run. Errors against the converged reference ("
@@ -718,7 +891,8 @@ std::string markdown(const std::vector<AccuracyRow>& rows, const std::array<doub
     }
   }
   md << "\n## All settings\n\nErrors as defined in app/accuracy.hpp (relative unless noted; phase in rad; "
-        "statistical ones +- their ensemble error bar). `*`: on the backend's Pareto front for that observable. "
+        "statistical ones +- their ensemble error bar; segregation_order and stripe_count against the segregation "
+        "baseline, at the --segregation settings only). `*`: on the backend's Pareto front for that observable. "
         "Empty: not measured or unstable.\n\n| setting | wall s / sim s | particle-steps/s | stable |";
   for (int k = 0; k < kObservableCount; ++k) md << " " << observable_name(k) << " |";
   md << "\n|---|---|---|---|";
@@ -741,7 +915,7 @@ std::string markdown(const std::vector<AccuracyRow>& rows, const std::array<doub
   }
   md << "\n## Convergence of the reference\n\n" << convergence;
   md << "\n## LAMMPS as a peer\n\n" << peer_section(rows, lammps_note);
-  md << "\n## Not measured here\n\nSegregation order parameter and stripe count after a fixed time (need runs of ~100 s).\n";
+  md << "\n## Segregation after a fixed time\n\n" << segregation;
   return md.str();
 }
 
@@ -787,6 +961,12 @@ int accuracy_command(const AccuracyOptions& o) {
   if (!(o.stat.sample_interval > 0) || o.stat.sample_interval > o.stat.duration - o.stat.equilibrate)
     return bad("--sample-interval " + fmt(o.stat.sample_interval, "%g") + ": need 0 < interval <= duration - equilibrate (s)");
   if (o.jobs < 1) return bad("--jobs " + std::to_string(o.jobs) + ": at least 1");
+  const SegregationStage& sg = o.segregation;
+  if (!sg.settings.empty()) {
+    if (sg.seeds < 1) return bad("--segregation-seeds " + std::to_string(sg.seeds) + ": at least 1");
+    if (sg.first_seed < 0) return bad("--segregation-first-seed " + std::to_string(sg.first_seed) + ": at least 0");
+    if (!(sg.duration > 0)) return bad("--segregation-time " + fmt(sg.duration, "%g") + ": must be > 0 (s)");
+  }
 
   std::vector<Setting> settings;
   std::vector<double> ref_dt = o.reference_dt;
@@ -805,6 +985,27 @@ int accuracy_command(const AccuracyOptions& o) {
   }
   if (!peer.lmp.empty())
     for (double dt : o.lammps_dt) settings.push_back({"lammps", dt, 0, 0});
+  // The segregation settings: each one of the swept settings (its cost is measured there).
+  std::vector<std::size_t> seg_rows;
+  for (const std::string& spec : sg.settings) {
+    Setting want;
+    try {
+      want = parse_setting(spec);
+    } catch (const std::invalid_argument& e) {
+      return bad(e.what());
+    }
+    std::size_t found = settings.size();
+    for (std::size_t i = 0; i < settings.size(); ++i)
+      if (settings[i].backend == want.backend && settings[i].dt == want.dt &&
+          settings[i].velocity_iterations == want.velocity_iterations && settings[i].substeps == want.substeps)
+        found = i;
+    if (found == settings.size())
+      return bad("--segregation " + spec + ": not among the swept settings; add its dt to --" + want.backend +
+                 "-dt" + (want.backend == "box2d" ? " (and its iterations and sub-steps to --box2d-iterations, --box2d-substeps)" : ""));
+    if (std::find(seg_rows.begin(), seg_rows.end(), found) != seg_rows.end())
+      return bad("--segregation " + spec + ": given twice");
+    seg_rows.push_back(found);
+  }
   auto folder = [](const Setting& st) {
     std::string n = st.label();
     for (char& c : n)
@@ -854,6 +1055,30 @@ int accuracy_command(const AccuracyOptions& o) {
         seeds_init.push_back(build_initial_state(s));
       }
     std::vector<Job> jobs;
+    // Segregation: seed k's packed state and noise, at each chosen setting.
+    std::vector<DiscState> seg_init;
+    std::vector<std::vector<SegregationRun>> seg_runs(seg_rows.size(), std::vector<SegregationRun>(std::size_t(sg.seeds)));
+    if (!seg_rows.empty())
+      for (int k = 0; k < sg.seeds; ++k) {
+        Scenario s = scene;
+        s.seed = std::uint64_t(sg.first_seed + k);
+        seg_init.push_back(build_initial_state(s));
+      }
+    for (std::size_t j = 0; j < seg_rows.size(); ++j)
+      for (int k = 0; k < sg.seeds; ++k)
+        jobs.push_back({[&, j, k]() {
+                          Model m = scene_model;
+                          m.seed = std::uint64_t(sg.first_seed + k);
+                          seg_runs[j][std::size_t(k)] =
+                              measure_segregation_run(settings[seg_rows[j]], m, seg_init[std::size_t(k)], sg.duration);
+                        },
+                        "segregation seed " + std::to_string(sg.first_seed + k) + " " + settings[seg_rows[j]].label()});
+    if (!seg_rows.empty() && o.progress) {
+      double cpu = 0;
+      for (std::size_t i : seg_rows) cpu += ms[i].cost.wall_per_sim_s * sg.duration * sg.seeds;
+      std::fprintf(stderr, "accuracy: segregation stage, %zu settings x %d seeds x %g s: about %.2g CPU hours\n",
+                   seg_rows.size(), sg.seeds, sg.duration, cpu / 3600);
+    }
     for (std::size_t i = 0; i < settings.size(); ++i) {
       const bool lmp = settings[i].backend == "lammps";
       const fs::path dir = peer.work / folder(settings[i]);
@@ -887,10 +1112,10 @@ int accuracy_command(const AccuracyOptions& o) {
                         "ensemble seed " + std::to_string(k + 1) + " " + settings[i].label()});
       }
     }
-    // Longest first (smallest dt, then more sub-steps) so the pool ends together.
-    std::stable_sort(jobs.begin(), jobs.end(), [](const Job& a, const Job& b) {
-      return a.what.rfind("ensemble", 0) == 0 && b.what.rfind("ensemble", 0) != 0;
-    });
+    // Longest first (segregation, then ensemble runs; within each, smallest dt,
+    // then more sub-steps) so the pool ends together.
+    auto rank = [](const Job& j) { return j.what.rfind("segregation", 0) == 0 ? 0 : j.what.rfind("ensemble", 0) == 0 ? 1 : 2; };
+    std::stable_sort(jobs.begin(), jobs.end(), [&](const Job& a, const Job& b) { return rank(a) < rank(b); });
     if (o.progress) std::fprintf(stderr, "accuracy: %zu measurements on %d workers\n", jobs.size(), o.jobs);
     run_jobs(jobs, o.jobs, o.progress);
     for (std::size_t i = 0; i < settings.size(); ++i) {
@@ -900,12 +1125,24 @@ int accuracy_command(const AccuracyOptions& o) {
         if (!r.ok) std::fprintf(stderr, "note: %s: a run failed: %s\n", settings[i].label().c_str(), r.failure.c_str());
     }
 
+    for (std::size_t j = 0; j < seg_rows.size(); ++j) {
+      ms[seg_rows[j]].seg = segregation_ensemble(seg_runs[j]);
+      for (const auto& r : seg_runs[j])
+        if (!r.ok) std::fprintf(stderr, "note: %s: a segregation run failed: %s\n", settings[seg_rows[j]].label().c_str(), r.failure.c_str());
+    }
+
     // 3. Rows, Pareto fronts, files.
     std::vector<AccuracyRow> rows;
-    for (const auto& m : ms) rows.push_back(make_row(m, ms.front()));
+    const Measurement* seg_base = seg_rows.empty() ? nullptr : &ms[seg_rows.front()];
+    for (const auto& m : ms) rows.push_back(make_row(m, ms.front(), seg_base));
     mark_pareto(rows);
     write_measurements(out / "measurements.csv", ms);
     write_csv(out / "speed_vs_error.csv", rows);
+    if (!seg_rows.empty()) {
+      std::vector<Setting> seg_settings;
+      for (std::size_t i : seg_rows) seg_settings.push_back(settings[i]);
+      write_segregation_runs(out / "segregation.csv", seg_settings, seg_runs, sg.first_seed);
+    }
     std::vector<Measurement> ref_ladder;
     std::vector<AccuracyRow> ref_rows;
     for (std::size_t i = 0; i < ms.size(); ++i)
@@ -915,10 +1152,12 @@ int accuracy_command(const AccuracyOptions& o) {
     const PlotResult plot = gnuplot_figure(out, "speed_vs_error", plot_script(rows));
     if (!plot.ok) std::cerr << "warning: speed_vs_error.png not drawn: " << plot.message << "\n";
     const double wall = std::chrono::duration<double>(clock::now() - t_start).count();
-    const std::string md = markdown(rows, tol, o, convergence_section(ref_ladder, ref_rows), wall, lammps_note);
+    const std::string md = markdown(rows, tol, o, convergence_section(ref_ladder, ref_rows),
+                                    segregation_section(ms, rows, seg_rows, o), wall, lammps_note);
     std::ofstream(out / "speed_vs_error.md") << md;
     std::cout << md;
-    std::cerr << "wrote " << out.string() << "/speed_vs_error.{csv,md,png,gp}, measurements.csv in " << fmt(wall, "%.0f")
+    std::cerr << "wrote " << out.string() << "/speed_vs_error.{csv,md,png,gp}, measurements.csv"
+              << (seg_rows.empty() ? "" : ", segregation.csv") << " in " << fmt(wall, "%.0f")
               << " s\n";
   } catch (const ScenarioError& e) {
     return bad(e.what());

@@ -14,10 +14,15 @@
 //     two three-disc chains (a disc hitting two touching discs in a line);
 //   statistical observables on the scenario: an ensemble of seeds, each run
 //     from its own packed state, averaged over [equilibrate, duration]: kT
-//     per species, wall pressure, g(r) of the big discs.
+//     per species, wall pressure, g(r) of the big discs;
+//   segregation (only at the settings asked for, --segregation): the order
+//     parameter and the stripe count m* after a fixed time (100 s), over an
+//     ensemble of seeds.
 // Errors are taken against the converged reference: the reference backend
 // at the smallest dt of its ladder (1.5e-6 s by default; its difference to
-// the next rung, 3e-6 s, is reported to show that it is converged).
+// the next rung, 3e-6 s, is reported to show that it is converged). The
+// segregation errors are taken against the first --segregation setting
+// instead: 100 s runs at the converged reference's dt would cost hours each.
 #pragma once
 
 #include "analysis.hpp"
@@ -137,6 +142,39 @@ struct Statistical {
 };
 Statistical ensemble(const std::vector<StatRun>& runs);
 
+// ---- segregation after a fixed time ------------------------------------------
+
+struct SegregationStage {
+  std::vector<std::string> settings;  // parse_setting specs; empty: the stage is off; the first is the baseline
+  int seeds = 8;                      // ensemble size (runs) (1)
+  int first_seed = 1;                 // seeds first_seed .. first_seed + seeds - 1 (1)
+  double duration = 100.0;            // simulated time of each run, measured at its end (s)
+};
+
+// "reference:6e-6", "box2d:1e-3:8:1" (dt in s, velocity iterations, sub-steps).
+// Throws std::invalid_argument naming what is allowed.
+Setting parse_setting(const std::string& spec);
+
+// One run's end state: segregation_order().order and stripe_pattern().m_star
+// (the definitions of trayseg sweep's ensemble.csv).
+struct SegregationRun {
+  double order = kNaN;  // (1)
+  int m_star = 0;       // stripe pairs along x (1)
+  double wall_s = kNaN;  // wall time of the run (s)
+  bool ok = true;       // state stayed finite and inside the tray
+  std::string failure;  // why not
+};
+// `init` is the seed's packed state and scene.seed keys the noise.
+SegregationRun measure_segregation_run(const Setting& s, const Model& scene, const DiscState& init, double duration);
+
+struct SegregationEnsemble {
+  int runs = 0, failed = 0;                  // ok runs, runs that were not ok
+  double order = kNaN, order_se = kNaN;      // mean and standard error over the ok runs (1)
+  double m_star = kNaN, m_star_se = kNaN;    // (stripe pairs)
+  double wall_s = kNaN;                      // mean wall time of the ok runs (s)
+};
+SegregationEnsemble segregation_ensemble(const std::vector<SegregationRun>& runs);
+
 // ---- cost -----------------------------------------------------------------
 
 struct Cost {
@@ -161,9 +199,15 @@ Cost measure_cost(const Setting& s, const Model& scene, const DiscState& warm, d
 //   gr_distance:    sqrt(sum (g - g_ref)^2 / sum g_ref^2) over the bins (1),
 //                   error bar: the same with g - g_ref replaced by the
 //                   combined standard error (the distance noise alone gives)
+//   segregation_order: |mean - mean_base| of the order parameter (1), and
+//   stripe_count:   |mean - mean_base| of m* (stripe pairs), both against the
+//                   segregation baseline, error bar sqrt(se^2 + se_base^2)
 enum Observable { kFreeAmplitude, kFreePhase, kRestitution, kContactTime, kChain, kKTBig, kKTSmall,
-                  kWallPressure, kGrDistance, kObservableCount };
+                  kWallPressure, kGrDistance, kSegregationOrder, kStripeCount, kObservableCount };
 const char* observable_name(int o);
+// True for the observables measured only at chosen settings (segregation):
+// recommend() judges them only where they were measured.
+bool measured_at_chosen_settings(int o);
 // Tolerances of the recommendation, per observable (same units as the error).
 std::array<double, kObservableCount> default_tolerances();
 
@@ -173,6 +217,7 @@ struct Measurement {
   Cost cost;
   Deterministic det;
   std::optional<Statistical> stat;
+  std::optional<SegregationEnsemble> seg;
 };
 
 struct AccuracyRow {
@@ -183,8 +228,10 @@ struct AccuracyRow {
   std::array<bool, kObservableCount> pareto{};       // on its backend's Pareto front for this observable
 };
 
-// Errors of `m` against the converged reference `ref`, for any backend.
-AccuracyRow make_row(const Measurement& m, const Measurement& ref);
+// Errors of `m` against the converged reference `ref`, for any backend, and
+// its segregation errors against `seg_base` (the first --segregation
+// setting) where both were measured.
+AccuracyRow make_row(const Measurement& m, const Measurement& ref, const Measurement* seg_base = nullptr);
 
 // Pareto front of (cost, error) points, lower is better in both: true for
 // the points no other point dominates (cost' <= cost and error' <= error,
@@ -197,7 +244,8 @@ void mark_pareto(std::vector<AccuracyRow>& rows);
 // The cheapest stable row of `backend` whose every measured error is below
 // its tolerance; if none, the cheapest among those failing the fewest
 // observables (failed lists them). Observables that no row of the backend
-// measured are not judged. Returns -1 if the backend has no row.
+// measured are not judged, and those measured_at_chosen_settings only in
+// the rows that have them. Returns -1 if the backend has no row.
 struct Recommendation {
   int row = -1;
   std::vector<int> failed;  // observables above tolerance or not measured
@@ -220,13 +268,15 @@ struct AccuracyOptions {
   double cost_seconds = 1.0;   // wall time of each cost measurement (s)
   StatOptions stat;
   bool statistical = true;     // false: skip the statistical part
+  SegregationStage segregation;  // off unless settings are given
   int jobs = 2;                // measurements at once, one thread each (1)
   bool force = false;          // write into a non-empty folder
   bool progress = true;        // progress lines on stderr
 };
 
-// Writes speed_vs_error.csv, speed_vs_error.png (+ .gp), speed_vs_error.md
-// and convergence.csv into the folder. Exit codes as app/run.hpp.
+// Writes speed_vs_error.csv, speed_vs_error.png (+ .gp), speed_vs_error.md,
+// measurements.csv and, with the segregation stage, segregation.csv (one
+// row per setting and seed) into the folder. Exit codes as app/run.hpp.
 int accuracy_command(const AccuracyOptions& o);
 
 }  // namespace trayseg::accuracy

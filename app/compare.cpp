@@ -4,6 +4,7 @@
 #include "box2d_backend.hpp"
 #include "contact_law.hpp"
 #include "initial_state.hpp"
+#include "moments.hpp"
 #include "observables.hpp"
 #include "progress.hpp"
 #include "renderer.hpp"
@@ -466,18 +467,13 @@ cv::Mat plot_compare(const std::vector<Sample>& S, double duration, double thres
 nlohmann::ordered_json stat_block(const std::vector<Sample>& S, std::size_t from,
                                   double (*get)(const Obs&)) {
   auto mean_sd = [&](bool b2d) {
-    double sum = 0, sum2 = 0;
-    std::size_t n = 0;
+    std::vector<double> v;
     for (std::size_t k = from; k < S.size(); ++k) {
-      const double v = get(b2d ? S[k].b2d : S[k].ref);
-      if (!std::isfinite(v)) continue;
-      sum += v;
-      sum2 += v * v;
-      ++n;
+      const double x = get(b2d ? S[k].b2d : S[k].ref);
+      if (std::isfinite(x)) v.push_back(x);
     }
-    const double m = n ? sum / double(n) : kNaN;
-    const double sd = n > 1 ? std::sqrt(std::max(0.0, (sum2 - double(n) * m * m) / double(n - 1))) : kNaN;
-    return std::pair<double, double>{m, sd};
+    const Moments m = moments(v);
+    return std::pair<double, double>{m.mean, m.sd};
   };
   const auto [mr, sr] = mean_sd(false);
   const auto [mb, sb] = mean_sd(true);

@@ -151,6 +151,16 @@ int main(int argc, char** argv) {
   accuracy_cmd->add_option("--equilibrate", accuracy.stat.equilibrate, "start of the averaging window (s)")->capture_default_str();
   accuracy_cmd->add_option("--sample-interval", accuracy.stat.sample_interval, "time between samples (s)")->capture_default_str();
   accuracy_cmd->add_flag("!--no-statistical", accuracy.statistical, "skip the ensemble part");
+  accuracy_cmd->add_option("--segregation", accuracy.segregation.settings,
+                           "settings whose order parameter and stripe count after --segregation-time are measured, "
+                           "e.g. reference:6e-6 box2d:1e-3:8:1 (each one of the swept settings; the first is the "
+                           "baseline); default none: the stage is off");
+  accuracy_cmd->add_option("--segregation-seeds", accuracy.segregation.seeds, "ensemble size of the segregation stage")
+      ->capture_default_str();
+  accuracy_cmd->add_option("--segregation-first-seed", accuracy.segregation.first_seed,
+                           "first seed of the segregation stage")->capture_default_str();
+  accuracy_cmd->add_option("--segregation-time", accuracy.segregation.duration,
+                           "simulated time of each segregation run (s)")->capture_default_str();
   accuracy_cmd->add_option("--jobs", accuracy.jobs, "measurements at once, one thread each")->capture_default_str();
   accuracy_cmd->add_flag("--force", accuracy.force, "write into a non-empty output folder");
   accuracy_cmd->add_flag("!--no-progress", accuracy.progress, "no progress lines on stderr");

@@ -2,6 +2,7 @@
 
 #include "analysis.hpp"
 #include "dump.hpp"
+#include "moments.hpp"
 #include "renderer.hpp"
 #include "run.hpp"
 
@@ -165,26 +166,6 @@ Classified classify(const fs::path& dir, const SweepOptions& o) {
   else if (!striped) c.cls = "M";
   else c.cls = st.has_sqrt3_peak ? "CS" : "LS";
   return c;
-}
-
-// Mean, sample standard deviation and standard error of the mean.
-struct Moments {
-  std::size_t n = 0;
-  double mean = NAN, sd = NAN, sem = NAN;
-};
-Moments moments(const std::vector<double>& v) {
-  Moments m;
-  m.n = v.size();
-  if (v.empty()) return m;
-  double sum = 0;
-  for (double x : v) sum += x;
-  m.mean = sum / double(v.size());
-  if (v.size() < 2) return m;
-  double ss = 0;
-  for (double x : v) ss += (x - m.mean) * (x - m.mean);
-  m.sd = std::sqrt(ss / double(v.size() - 1));
-  m.sem = m.sd / std::sqrt(double(v.size()));
-  return m;
 }
 
 // With a run.seed axis: one row per setting of the other axes, the seeds'

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 
 namespace trayseg::test {
@@ -121,7 +122,14 @@ TEST(AccuracyErrors, MakeRowIsRelativeToTheReference) {
   st.g = {2.0, 1.0};
   st.g_se = {0.0, 0.0};
   a.stat = st;
-  const AccuracyRow same = make_row(a, a);
+  SegregationEnsemble sg;
+  sg.runs = 8;
+  sg.order = 0.85;
+  sg.order_se = 0.005;
+  sg.m_star = 4.5;
+  sg.m_star_se = 0.2;
+  a.seg = sg;
+  const AccuracyRow same = make_row(a, a, &a);
   for (int o = 0; o < kObservableCount; ++o) EXPECT_EQ(same.error[std::size_t(o)], 0.0) << observable_name(o);
 
   Measurement b = a;
@@ -141,6 +149,23 @@ TEST(AccuracyErrors, MakeRowIsRelativeToTheReference) {
   EXPECT_NEAR(r.error_bar[kKTSmall], std::sqrt(2.0) * 0.02 / 1.3, 1e-12);
   EXPECT_EQ(r.error[kKTBig], 0.0);
   EXPECT_NEAR(r.error[kGrDistance], 0.2 / std::sqrt(5.0), 1e-12);
+
+  // Segregation: against the segregation baseline given, not against `ref`.
+  EXPECT_TRUE(std::isnan(r.error[kSegregationOrder]));  // no baseline given
+  Measurement base = a;
+  base.seg->order = 0.80;
+  base.seg->m_star = 5.0;
+  base.seg->m_star_se = 0.0;
+  const AccuracyRow rs = make_row(b, a, &base);
+  EXPECT_NEAR(rs.error[kSegregationOrder], 0.05, 1e-12);
+  EXPECT_NEAR(rs.error_bar[kSegregationOrder], std::sqrt(2.0) * 0.005, 1e-12);
+  EXPECT_NEAR(rs.error[kStripeCount], 0.5, 1e-12);
+  EXPECT_NEAR(rs.error_bar[kStripeCount], 0.2, 1e-12);
+  EXPECT_NEAR(rs.error[kRestitution], 0.01, 1e-12);  // the rest still against `ref`
+  b.seg->failed = 1;  // a run that blew up fails both observables
+  EXPECT_TRUE(std::isinf(make_row(b, a, &base).error[kStripeCount]));
+  b.seg.reset();
+  EXPECT_TRUE(std::isnan(make_row(b, a, &base).error[kSegregationOrder]));
 
   // No statistical part: those errors are NaN, not zero.
   b.stat.reset();
@@ -178,6 +203,51 @@ TEST(AccuracyPareto, RecommendTheCheapestPassing) {
   ASSERT_EQ(rec.failed.size(), 1u);
   EXPECT_EQ(rec.failed[0], kRestitution);
   EXPECT_EQ(recommend(rows, "none", tol).row, -1);
+
+  // Segregation is measured at chosen settings only: a row without it is
+  // not failed for that, a row whose segregation is out of tolerance is.
+  auto seg_row = [&](double cost, double seg_error) {
+    AccuracyRow r = row(cost, 0.001);
+    r.error[kSegregationOrder] = r.error[kStripeCount] = seg_error;
+    return r;
+  };
+  rows = {seg_row(10, 0.0), seg_row(2, NAN), seg_row(1, 0.1)};
+  rec = recommend(rows, "x", tol);
+  EXPECT_EQ(rec.row, 1);
+  EXPECT_TRUE(rec.failed.empty());
+  rows = {seg_row(10, 0.0), seg_row(1, INFINITY)};  // its segregation runs failed
+  EXPECT_EQ(recommend(rows, "x", tol).row, 0);
+}
+
+TEST(AccuracySegregation, EnsembleOfRuns) {
+  std::vector<SegregationRun> runs(4);
+  const double order[] = {0.84, 0.86, 0.85, 0.10};
+  const int m[] = {4, 5, 5, 9};
+  for (int k = 0; k < 4; ++k) {
+    runs[std::size_t(k)].order = order[k];
+    runs[std::size_t(k)].m_star = m[k];
+    runs[std::size_t(k)].wall_s = 1.0;
+  }
+  runs[3].ok = false;  // not counted
+  const SegregationEnsemble e = segregation_ensemble(runs);
+  EXPECT_EQ(e.runs, 3);
+  EXPECT_EQ(e.failed, 1);
+  EXPECT_NEAR(e.order, 0.85, 1e-12);
+  EXPECT_NEAR(e.order_se, 0.01 / std::sqrt(3.0), 1e-12);  // sd 0.01
+  EXPECT_NEAR(e.m_star, 14.0 / 3.0, 1e-12);
+  EXPECT_NEAR(e.m_star_se, std::sqrt(1.0 / 3.0) / std::sqrt(3.0), 1e-12);  // sd^2 = (4/9 + 1/9 + 1/9) / 2
+}
+
+TEST(AccuracySegregation, ParsesSettings) {
+  const Setting r = parse_setting("reference:6e-6");
+  EXPECT_EQ(r.backend, "reference");
+  EXPECT_EQ(r.dt, 6e-6);
+  EXPECT_EQ(r.velocity_iterations, 0);
+  const Setting b = parse_setting("box2d:1e-3:8:4");
+  EXPECT_EQ(b.label(), "box2d dt=0.001 it=8 sub=4");
+  for (const char* bad : {"reference", "reference:", "reference:x", "reference:-1e-6", "reference:6e-6:1",
+                          "box2d:1e-3", "box2d:1e-3:8:0", "box2d:1e-3:8.5:1", "lammps:6e-6", "sph:1"})
+    EXPECT_THROW(parse_setting(bad), std::invalid_argument) << bad;
 }
 
 // The whole command on a tiny ladder: files exist, rows for every setting and
@@ -214,6 +284,99 @@ TEST(AccuracyCommand, SmokeOnTinyLadder) {
                                         "/scenarios/stripes.toml --out " + out.string() + " --no-progress 2>&1; echo rc=$?");
   EXPECT_NE(again.find("rc=2"), std::string::npos) << again;
   fs::remove_all(out);
+}
+
+// The segregation stage measures what `trayseg run` + `trayseg analyze`
+// give for the same seed (the definitions of sweep's ensemble.csv), and its
+// errors are the differences of the seed means against the first setting.
+TEST(AccuracyCommand, SegregationStageMatchesARunAndItsAnalysis) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / ("trayseg_accuracy_seg_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const std::string scenario = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
+  const std::string log = run_capture(
+      std::string(TRAYSEG_BINARY) + " accuracy --scenario " + scenario + " --out " + (out / "acc").string() +
+      " --reference-dt 2.5e-5 5e-5 --box2d-dt 1e-3 --box2d-iterations 8 --box2d-substeps 1 --no-lammps"
+      " --no-statistical --cost-seconds 0.05 --segregation reference:2.5e-5 reference:5e-5 --segregation-seeds 2"
+      " --segregation-first-seed 3 --segregation-time 0.5 --no-progress 2>&1; echo rc=$?");
+  ASSERT_NE(log.find("rc=0"), std::string::npos) << log;
+  // segregation.csv: setting, seed, ok, order, m_star, wall_s, failure
+  std::map<std::string, std::vector<std::pair<double, int>>> per;  // setting -> (order, m*) by seed
+  {
+    std::ifstream f(out / "acc" / "segregation.csv");
+    std::string line;
+    std::getline(f, line);
+    while (std::getline(f, line)) {
+      const auto q = line.find('"', 1);
+      std::stringstream rest(line.substr(q + 2));
+      std::string seed, ok, order, m;
+      std::getline(rest, seed, ',');
+      std::getline(rest, ok, ',');
+      std::getline(rest, order, ',');
+      std::getline(rest, m, ',');
+      EXPECT_EQ(ok, "1") << line;
+      per[line.substr(1, q - 1)].push_back({std::stod(order), std::stoi(m)});
+    }
+  }
+  ASSERT_EQ(per.size(), 2u);
+  const auto& a = per["reference dt=2.5e-05"];
+  const auto& b = per["reference dt=5e-05"];
+  ASSERT_EQ(a.size(), 2u);
+  ASSERT_EQ(b.size(), 2u);
+  // Seed 3 at 2.5e-5 s through `trayseg run` and `trayseg analyze` (its last dump frame).
+  const std::string run_log = run_capture(
+      std::string(TRAYSEG_BINARY) + " run " + scenario + " --out " + (out / "run").string() +
+      " --set run.seed=3 --set run.dt=2.5e-5 --set run.duration=0.5 --no-video --no-progress 2>&1 && " +
+      TRAYSEG_BINARY + " analyze " + (out / "run").string() + " 2>&1; echo rc=$?");
+  ASSERT_NE(run_log.find("rc=0"), std::string::npos) << run_log;
+  std::string header, last, line;
+  {
+    std::ifstream f(out / "run" / "analysis.csv");
+    std::getline(f, header);
+    while (std::getline(f, line)) last = line;
+  }
+  auto column = [&](const std::string& name) {
+    std::stringstream h(header), v(last);
+    std::string hn, vv;
+    while (std::getline(h, hn, ',') && std::getline(v, vv, ','))
+      if (hn == name) return std::stod(vv);
+    ADD_FAILURE() << name << " not in " << header;
+    return std::nan("");
+  };
+  EXPECT_NEAR(column("t"), 0.5, 1e-9);
+  EXPECT_NEAR(a[0].first, column("order"), 1e-6);  // the dump rounds positions
+  EXPECT_EQ(double(a[0].second), column("m_star"));
+  // The errors in speed_vs_error.csv: |mean - mean of the baseline|.
+  std::map<std::string, double> err;
+  {
+    std::ifstream f(out / "acc" / "speed_vs_error.csv");
+    std::getline(f, line);
+    while (std::getline(f, line)) {
+      std::vector<std::string> c;
+      std::stringstream ss(line);
+      std::string cell;
+      while (std::getline(ss, cell, ',')) c.push_back(cell);
+      if (c.size() > 6 && c[1] == "\"reference dt=5e-05\"" && !c[6].empty()) err[c[5]] = std::stod(c[6]);  // observable, error
+    }
+  }
+  const double order_diff = std::fabs((b[0].first + b[1].first) / 2 - (a[0].first + a[1].first) / 2);
+  const double m_diff = std::fabs((b[0].second + b[1].second) / 2.0 - (a[0].second + a[1].second) / 2.0);
+  ASSERT_TRUE(err.count("segregation_order")) << "no segregation_order row";
+  EXPECT_NEAR(err["segregation_order"], order_diff, 1e-7);
+  EXPECT_NEAR(err["stripe_count"], m_diff, 1e-9);
+  fs::remove_all(out);
+}
+
+TEST(AccuracyCommand, RefusesSegregationSettingsItDoesNotSweep) {
+  for (const char* spec : {"box2d:1e-3:2:1", "reference:6e-6", "lammps:6e-6", "reference:abc"}) {
+    const std::string log = run_capture(std::string(TRAYSEG_BINARY) + " accuracy --scenario " + TRAYSEG_SOURCE_DIR +
+                                        "/scenarios/stripes.toml --out /tmp/trayseg_accuracy_never"
+                                        " --reference-dt 2.5e-5 --box2d-dt 1e-3 --box2d-iterations 8 --segregation " +
+                                        spec + " --no-progress 2>&1; echo rc=$?");
+    EXPECT_NE(log.find(std::string("--segregation ") + spec + ":"), std::string::npos) << log;
+    EXPECT_NE(log.find("rc=2"), std::string::npos) << log;
+    EXPECT_FALSE(std::filesystem::exists("/tmp/trayseg_accuracy_never"));
+  }
 }
 
 TEST(AccuracyCommand, RefusesDtAboveTheStabilityLimit) {
