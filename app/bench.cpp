@@ -59,21 +59,20 @@ double copies_at_once(const std::vector<int>& cores, int copies, double seconds,
   std::vector<std::thread> pool;
   for (int k = 0; k < copies; ++k) {
     pool.emplace_back([&, k] {
-      cpu_set_t one;
-      CPU_ZERO(&one);
-      CPU_SET(cores[std::size_t(k)], &one);
-      pthread_setaffinity_np(pthread_self(), sizeof one, &one);
-      auto block = make_run();  // set up before the clock starts
-      ready.fetch_add(1);
-      while (!go.load()) std::this_thread::yield();
-      const auto t0 = clock::now();
-      double done = 0;
-      while (true) {
-        const double d = double(block());
-        if (std::chrono::duration<double>(clock::now() - t0).count() > seconds) break;
-        done += d;
-      }
-      work[std::size_t(k)] = done / seconds;
+      const std::function<void()> copy = [&, k] {
+        auto block = make_run();  // set up before the clock starts
+        ready.fetch_add(1);
+        while (!go.load()) std::this_thread::yield();
+        const auto t0 = clock::now();
+        double done = 0;
+        while (true) {
+          const double d = double(block());
+          if (std::chrono::duration<double>(clock::now() - t0).count() > seconds) break;
+          done += d;
+        }
+        work[std::size_t(k)] = done / seconds;
+      };
+      if (!on_core(cores[std::size_t(k)], copy)) copy();  // unpinned if the core cannot be pinned
     });
   }
   while (ready.load() < copies) std::this_thread::yield();
