@@ -1,5 +1,6 @@
 #include "accuracy.hpp"
 
+#include "format.hpp"
 #include "guard.hpp"
 #include "initial_state.hpp"
 #include "lammps_peer.hpp"
@@ -43,11 +44,7 @@ Model isolated_model(double dt) {
   return m;
 }
 
-std::string fmt(double v, const char* f = "%.6g") {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
+std::string fmt(double v, const char* f = "%.6g") { return format_number(v, f); }
 
 double wrap_angle(double a) { return std::remainder(a, 2 * kPi); }
 

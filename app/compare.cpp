@@ -36,6 +36,9 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// A JSON number, or null for NaN and infinities (JSON has no such numbers).
+nlohmann::ordered_json num(double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); }
+
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double seconds_since(Clock::time_point t0) {
@@ -477,7 +480,6 @@ nlohmann::ordered_json stat_block(const std::vector<Sample>& S, std::size_t from
   };
   const auto [mr, sr] = mean_sd(false);
   const auto [mb, sb] = mean_sd(true);
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
   nlohmann::ordered_json j;
   j["reference"] = num(mr);
   j["box2d"] = num(mb);
@@ -747,7 +749,6 @@ int compare_command(const CompareOptions& o) {
       write_png((out / "compare.png").string(), png);
     }
 
-    auto num = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(); };
     nlohmann::ordered_json j;
     j["scenario"] = s.source;
     j["overrides"] = o.overrides;

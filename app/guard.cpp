@@ -1,6 +1,7 @@
 #include "guard.hpp"
 
 #include "contact_law.hpp"
+#include "format.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,11 +11,7 @@ namespace trayseg {
 
 namespace {
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+std::string num(double v) { return format_number(v); }
 
 // Shortest contact time of the model (s): the stiffest pair or wall.
 double shortest_contact_time(const Model& m) {

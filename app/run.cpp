@@ -1,12 +1,13 @@
 #include "run.hpp"
 
 #include "analysis.hpp"
-#include "dump.hpp"
-#include "initial_state.hpp"
-#include "observables.hpp"
 #include "box2d_backend.hpp"
 #include "checkpoint.hpp"
+#include "dump.hpp"
+#include "format.hpp"
 #include "guard.hpp"
+#include "initial_state.hpp"
+#include "observables.hpp"
 #include "progress.hpp"
 #include "video.hpp"
 
@@ -108,11 +109,7 @@ std::string snapshot_name(double t) {
   return buf;
 }
 
-std::string num(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
+std::string num(double v) { return format_number(v); }
 
 // ---- Signals: the first SIGINT/SIGTERM asks the loop to stop after the
 // current chunk (at most ~0.2 s of wall time); a second one exits at once.

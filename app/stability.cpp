@@ -1,6 +1,7 @@
 #include "stability.hpp"
 
 #include "contact_law.hpp"
+#include "format.hpp"
 #include "guard.hpp"
 #include "initial_state.hpp"
 #include "parallel.hpp"
@@ -25,11 +26,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-std::string fmt(double v, const char* f = "%.3g") {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
+std::string fmt(double v, const char* f = "%.3g") { return format_number(v, f); }
 
 // The paper's model at the stripes point; `extra` is TOML appended to it
 // and `sets` are --set overrides, as a user would write them.
