@@ -42,8 +42,12 @@ void NeighborList::build(const double* x, const double* y, const double* radius,
   }
 
   offsets_.assign(n + 1, 0);
-  neighbors_.clear();
-  neighbors_.reserve(n * 8);
+  // Branch-free appends: every candidate is written, and the end moves on
+  // only for those in range (about half of them are, so a branch on the
+  // distance would be mispredicted often). The buffer is grown beforehand
+  // to hold all of a disc's candidates.
+  std::size_t count = 0;
+  if (neighbors_.size() < n * 8) neighbors_.resize(n * 8);
   for (std::size_t i = 0; i < n; ++i) {
     const int cx = int(cell_of_[i] % ncx), cy = int(cell_of_[i] / ncx);
     int xs[3], nxs = 0;
@@ -52,6 +56,18 @@ void NeighborList::build(const double* x, const double* y, const double* radius,
     } else {
       for (int d = -1; d <= 1; ++d) xs[nxs++] = (cx + d + ncx) % ncx;
     }
+    std::size_t candidates = 0;
+    for (int dy = -1; dy <= 1; ++dy) {
+      const int yy = cy + dy;
+      if (yy < 0 || yy >= ncy) continue;
+      for (int k = 0; k < nxs; ++k) {
+        const std::size_t c = std::size_t(yy) * ncx + xs[k];
+        candidates += cell_start_[c + 1] - cell_start_[c];
+      }
+    }
+    if (neighbors_.size() < count + candidates) neighbors_.resize(2 * (count + candidates));
+    std::uint32_t* out = neighbors_.data();
+    const double xi = x[i], yi = y[i], ri = radius[i];
     for (int dy = -1; dy <= 1; ++dy) {
       const int yy = cy + dy;
       if (yy < 0 || yy >= ncy) continue;
@@ -59,16 +75,17 @@ void NeighborList::build(const double* x, const double* y, const double* radius,
         const std::size_t c = std::size_t(yy) * ncx + xs[k];
         for (std::uint32_t p = cell_start_[c]; p < cell_start_[c + 1]; ++p) {
           const std::uint32_t j = cell_items_[p];
-          if (j == i) continue;
-          const double dx = minimum_image(x[i] - x[j], Lx);
-          const double dyv = y[i] - y[j];
-          const double rc = radius[i] + radius[j] + skin;
-          if (dx * dx + dyv * dyv < rc * rc) neighbors_.push_back(j);
+          const double dx = minimum_image(xi - x[j], Lx);
+          const double dyv = yi - y[j];
+          const double rc = ri + radius[j] + skin;
+          out[count] = j;
+          count += std::size_t((dx * dx + dyv * dyv < rc * rc) & (j != i));
         }
       }
     }
-    offsets_[i + 1] = std::uint32_t(neighbors_.size());
+    offsets_[i + 1] = std::uint32_t(count);
   }
+  neighbors_.resize(count);
 }
 
 void NeighborList::sort_lists(const std::uint32_t* key) {

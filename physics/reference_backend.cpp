@@ -389,9 +389,13 @@ class ReferenceBackend final : public Backend {
       const int cy = std::min(ncy - 1, cell(s.y[i] / w + 1, double(ncy - 1)));
       key[i] = ((std::uint64_t(cx) * std::uint64_t(ncy) + std::uint64_t(cy)) << 32) | id_[i];
     }
-    std::vector<std::uint32_t> order(n);
-    for (std::size_t i = 0; i < n; ++i) order[i] = std::uint32_t(i);
-    std::sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+    // The keys are distinct (the caller's number is in their low bits), so
+    // sorting them directly gives the order; `where` maps a number back to
+    // the disc's current index.
+    std::vector<std::uint32_t> where(n), order(n);
+    for (std::size_t i = 0; i < n; ++i) where[id_[i]] = std::uint32_t(i);
+    std::sort(key.begin(), key.end());
+    for (std::size_t k = 0; k < n; ++k) order[k] = where[std::uint32_t(key[k])];
     std::vector<double> tmp(n);
     auto permute = [&](double* a) {
       for (std::size_t k = 0; k < n; ++k) tmp[k] = a[order[k]];
