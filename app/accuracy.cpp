@@ -20,6 +20,7 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 namespace trayseg::accuracy {
@@ -805,17 +806,17 @@ std::string peer_section(const std::vector<AccuracyRow>& rows, const std::string
 }
 
 // One row per segregation setting and seed.
-void write_segregation_runs(const fs::path& file, const std::vector<Setting>& settings,
+void write_segregation_runs(const fs::path& file, const std::vector<Setting>& settings, const std::vector<std::size_t>& seg_rows,
                             const std::vector<std::vector<SegregationRun>>& runs, int first_seed) {
   std::ofstream f(file);
   f << "setting,seed,ok,order,m_star,wall_s,failure\n";
-  for (std::size_t j = 0; j < settings.size(); ++j)
+  for (std::size_t j = 0; j < seg_rows.size(); ++j)
     for (std::size_t k = 0; k < runs[j].size(); ++k) {
       const SegregationRun& r = runs[j][k];
       std::string why = r.failure;
       for (char& c : why)
         if (c == '"' || c == '\n') c = '\'';
-      f << "\"" << settings[j].label() << "\"," << first_seed + int(k) << "," << (r.ok ? 1 : 0) << ","
+      f << "\"" << settings[seg_rows[j]].label() << "\"," << first_seed + int(k) << "," << (r.ok ? 1 : 0) << ","
         << csv_num(r.order) << "," << (r.ok ? std::to_string(r.m_star) : std::string()) << "," << csv_num(r.wall_s)
         << ",\"" << why << "\"\n";
     }
@@ -991,11 +992,7 @@ int accuracy_command(const AccuracyOptions& o) {
     } catch (const std::invalid_argument& e) {
       return bad(e.what());
     }
-    std::size_t found = settings.size();
-    for (std::size_t i = 0; i < settings.size(); ++i)
-      if (settings[i].backend == want.backend && settings[i].dt == want.dt &&
-          settings[i].velocity_iterations == want.velocity_iterations && settings[i].substeps == want.substeps)
-        found = i;
+    const std::size_t found = std::size_t(std::find(settings.begin(), settings.end(), want) - settings.begin());
     if (found == settings.size())
       return bad("--segregation " + spec + ": not among the swept settings; add its dt to --" + want.backend +
                  "-dt" + (want.backend == "box2d" ? " (and its iterations and sub-steps to --box2d-iterations, --box2d-substeps)" : ""));
@@ -1043,31 +1040,28 @@ int accuracy_command(const AccuracyOptions& o) {
     }
 
     // 2. Deterministic and statistical measurements, `jobs` at a time.
-    std::vector<DiscState> seeds_init;
-    std::vector<std::vector<StatRun>> stat_runs(settings.size(), std::vector<StatRun>(std::size_t(o.stat.seeds)));
-    if (o.statistical)
-      for (int k = 0; k < o.stat.seeds; ++k) {
+    // Each seed's packed state of the scene, built once for both ensembles.
+    std::map<std::uint64_t, DiscState> packed;
+    auto add_seeds = [&](int first, int count) {
+      for (int k = 0; k < count; ++k) {
         Scenario s = scene;
-        s.seed = std::uint64_t(k + 1);
-        seeds_init.push_back(build_initial_state(s));
+        s.seed = std::uint64_t(first + k);
+        if (!packed.count(s.seed)) packed[s.seed] = build_initial_state(s);
       }
+    };
+    if (o.statistical) add_seeds(1, o.stat.seeds);
+    if (!seg_rows.empty()) add_seeds(sg.first_seed, sg.seeds);
+    std::vector<std::vector<StatRun>> stat_runs(settings.size(), std::vector<StatRun>(std::size_t(o.stat.seeds)));
     std::vector<Job> jobs;
     // Segregation: seed k's packed state and noise, at each chosen setting.
-    std::vector<DiscState> seg_init;
     std::vector<std::vector<SegregationRun>> seg_runs(seg_rows.size(), std::vector<SegregationRun>(std::size_t(sg.seeds)));
-    if (!seg_rows.empty())
-      for (int k = 0; k < sg.seeds; ++k) {
-        Scenario s = scene;
-        s.seed = std::uint64_t(sg.first_seed + k);
-        seg_init.push_back(build_initial_state(s));
-      }
     for (std::size_t j = 0; j < seg_rows.size(); ++j)
       for (int k = 0; k < sg.seeds; ++k)
         jobs.push_back({[&, j, k]() {
                           Model m = scene_model;
                           m.seed = std::uint64_t(sg.first_seed + k);
                           seg_runs[j][std::size_t(k)] =
-                              measure_segregation_run(settings[seg_rows[j]], m, seg_init[std::size_t(k)], sg.duration);
+                              measure_segregation_run(settings[seg_rows[j]], m, packed.at(m.seed), sg.duration);
                         },
                         "segregation seed " + std::to_string(sg.first_seed + k) + " " + settings[seg_rows[j]].label()});
     if (!seg_rows.empty() && o.progress) {
@@ -1098,13 +1092,13 @@ int accuracy_command(const AccuracyOptions& o) {
                           const std::uint64_t seed = std::uint64_t(k + 1);
                           if (lmp) {
                             stat_runs[i][std::size_t(k)] = measure_lammps_stat_run(
-                                peer, settings[i].dt, scene, seeds_init[std::size_t(k)], seed, o.stat,
+                                peer, settings[i].dt, scene, packed.at(seed), seed, o.stat,
                                 dir / ("seed" + std::to_string(seed)));
                             return;
                           }
                           Model m = scene_model;
                           m.seed = seed;
-                          stat_runs[i][std::size_t(k)] = measure_stat_run(settings[i], m, seeds_init[std::size_t(k)], o.stat);
+                          stat_runs[i][std::size_t(k)] = measure_stat_run(settings[i], m, packed.at(seed), o.stat);
                         },
                         "ensemble seed " + std::to_string(k + 1) + " " + settings[i].label()});
       }
@@ -1135,11 +1129,7 @@ int accuracy_command(const AccuracyOptions& o) {
     mark_pareto(rows);
     write_measurements(out / "measurements.csv", ms);
     write_csv(out / "speed_vs_error.csv", rows);
-    if (!seg_rows.empty()) {
-      std::vector<Setting> seg_settings;
-      for (std::size_t i : seg_rows) seg_settings.push_back(settings[i]);
-      write_segregation_runs(out / "segregation.csv", seg_settings, seg_runs, sg.first_seed);
-    }
+    if (!seg_rows.empty()) write_segregation_runs(out / "segregation.csv", settings, seg_rows, seg_runs, sg.first_seed);
     std::vector<Measurement> ref_ladder;
     std::vector<AccuracyRow> ref_rows;
     for (std::size_t i = 0; i < ms.size(); ++i)

@@ -49,6 +49,9 @@ struct Setting {
   int velocity_iterations = 0;   // Box2D solver iterations per Step (1); 0 = not Box2D
   int substeps = 0;              // Box2D b2World::Step calls per dt (1); 0 = not Box2D
   std::string label() const;     // "reference dt=6e-06", "box2d dt=0.001 it=8 sub=1"
+  bool operator==(const Setting& o) const {
+    return backend == o.backend && dt == o.dt && velocity_iterations == o.velocity_iterations && substeps == o.substeps;
+  }
 };
 
 // A backend for a setting, from a model whose dt is replaced by setting.dt.

@@ -44,10 +44,13 @@ void NeighborList::build(const double* x, const double* y, const double* radius,
   offsets_.assign(n + 1, 0);
   // Branch-free appends: every candidate is written, and the end moves on
   // only for those in range (about half of them are, so a branch on the
-  // distance would be mispredicted often). The buffer is grown beforehand
-  // to hold all of a disc's candidates.
+  // distance would be mispredicted often). A disc has at most 9 cells of
+  // candidates, so the buffer always keeps that much room past the end.
+  std::uint32_t most = 0;  // discs in the fullest cell
+  for (std::size_t c = 0; c < ncell; ++c) most = std::max(most, cell_start_[c + 1] - cell_start_[c]);
+  const std::size_t room = 9 * std::size_t(most);
   std::size_t count = 0;
-  if (neighbors_.size() < n * 8) neighbors_.resize(n * 8);
+  if (neighbors_.size() < n * 8 + room) neighbors_.resize(n * 8 + room);
   for (std::size_t i = 0; i < n; ++i) {
     const int cx = int(cell_of_[i] % ncx), cy = int(cell_of_[i] / ncx);
     int xs[3], nxs = 0;
@@ -56,16 +59,7 @@ void NeighborList::build(const double* x, const double* y, const double* radius,
     } else {
       for (int d = -1; d <= 1; ++d) xs[nxs++] = (cx + d + ncx) % ncx;
     }
-    std::size_t candidates = 0;
-    for (int dy = -1; dy <= 1; ++dy) {
-      const int yy = cy + dy;
-      if (yy < 0 || yy >= ncy) continue;
-      for (int k = 0; k < nxs; ++k) {
-        const std::size_t c = std::size_t(yy) * ncx + xs[k];
-        candidates += cell_start_[c + 1] - cell_start_[c];
-      }
-    }
-    if (neighbors_.size() < count + candidates) neighbors_.resize(2 * (count + candidates));
+    if (neighbors_.size() < count + room) neighbors_.resize(2 * (count + room));
     std::uint32_t* out = neighbors_.data();
     const double xi = x[i], yi = y[i], ri = radius[i];
     for (int dy = -1; dy <= 1; ++dy) {
