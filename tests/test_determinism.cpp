@@ -1,5 +1,5 @@
-// The same scenario and seed give the same bits on 1 and 2 threads (993
-// discs: the two threads own 497 and 496 of them).
+// The same scenario and seed give the same bits on 1, 2 and 3 threads (993
+// discs: two threads own about 497 and 496 of them).
 #include "helpers.hpp"
 #include "initial_state.hpp"
 #include "parallel.hpp"
@@ -20,7 +20,10 @@ TEST(Determinism, ThreadCountDoesNotChangeBits) {
   const DiscState init = build_initial_state(s);
   ASSERT_EQ(init.size(), 306u + 687u);
   std::vector<std::uint64_t> hashes;
-  for (int threads : {1, 2}) {
+  std::vector<double> bottom, top;
+  // Three threads on two cores as well: more threads than cores must give
+  // the same bits (and must not hang: the waits fall back to sleeping).
+  for (int threads : {1, 2, 3}) {
     auto b = make_backend(s, init, threads);
     // 0.05 s: about 8000 steps, with collisions, neighbour-list rebuilds and noise.
     b->advance(3000);
@@ -28,9 +31,16 @@ TEST(Determinism, ThreadCountDoesNotChangeBits) {
     DiscState end;
     b->read_state(end);
     hashes.push_back(state_hash(end));
+    const Diagnostics d = b->take_diagnostics();
+    bottom.push_back(d.wall_force_bottom);
+    top.push_back(d.wall_force_top);
   }
-  EXPECT_EQ(hashes[0], hashes[1]);
-
+  for (std::size_t k = 1; k < hashes.size(); ++k) {
+    EXPECT_EQ(hashes[0], hashes[k]) << "threads " << k + 1;
+    EXPECT_EQ(bottom[0], bottom[k]) << "threads " << k + 1;
+    EXPECT_EQ(top[0], top[k]) << "threads " << k + 1;
+  }
+  EXPECT_GT(bottom[0], 0.0);  // discs did press on the wall: the sums compared are not all zero
 }
 
 // Splitting a run into chunks does not change it either.
