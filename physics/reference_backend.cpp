@@ -169,7 +169,6 @@ class ReferenceBackend final : public Backend {
       if (fixed_[i]) vx_[i] = vy_[i] = 0;
     }
     fx_.assign(n, 0); fy_.assign(n, 0);
-    wall_fb_.assign(n, 0); wall_ft_.assign(n, 0);
     wall_bottom_.assign(n, 0); wall_top_.assign(n, 0);
     fixed_ix_.assign(n, 0); fixed_iy_.assign(n, 0);
     id_.resize(n);
@@ -246,12 +245,14 @@ class ReferenceBackend final : public Backend {
         std::size_t lo = split_[std::size_t(t)], hi = split_[std::size_t(t) + 1];
         View in = a, out = b;
         Busy& busy = busy_[std::size_t(t)];
+        std::vector<Ahead> ahead;  // this thread's own (on its stack: no line shared with another thread)
         for (std::uint64_t s = 0; s < nsteps; ++s) {
           const std::uint32_t phase = std::uint32_t(s + 1);
           const std::uint64_t c0 = __rdtsc();
           const bool mine = first_half(lo, hi, step_ + s, s > 0, in, out) > rebuild_trigger();
           board.post(t, phase, mine);
-          if (!mine) forces_listed(force_order_.data() + lo, force_order_.data() + inner_end_[std::size_t(t)], out);
+          ahead.clear();
+          if (!mine) forces_ahead(force_order_.data() + lo, force_order_.data() + inner_end_[std::size_t(t)], out, ahead);
           busy.cycles += __rdtsc() - c0;
           const bool due = board.wait_others(t, phase) || mine;  // the same on every thread
           std::uint64_t c1 = __rdtsc();
@@ -267,6 +268,7 @@ class ReferenceBackend final : public Backend {
             c1 = __rdtsc();  // the rebuild is not the work of this thread's range
             forces_listed(force_order_.data() + lo, force_order_.data() + hi, out);
           } else {
+            commit(ahead);
             forces_listed(force_order_.data() + inner_end_[std::size_t(t)], force_order_.data() + hi, out);
           }
           busy.cycles += __rdtsc() - c1;
@@ -388,7 +390,6 @@ class ReferenceBackend final : public Backend {
     const TrayBath::StepCoefficients k = bath_.coefficients(step);
     double dmax = 0;
     for (std::size_t i = lo; i < hi; ++i) {
-      if (pending) commit_impulses(i);
       if (fixed_[i]) {
         out.x[i] = in.x[i]; out.y[i] = in.y[i]; out.vx[i] = 0; out.vy[i] = 0;
         continue;
@@ -417,17 +418,27 @@ class ReferenceBackend final : public Backend {
     for (; b != e; ++b) force_on(*b, s);
   }
 
-  // Adds the impulses of disc i's last computed forces over a step to the
-  // wall and fixed-disc sums (dyn s). Done with the kick that applies those
-  // forces, not when they are computed: forces computed ahead of a rebuild
-  // are computed again and must count once.
-  void commit_impulses(std::size_t i) {
+  // Forces computed before it is known whether the step rebuilds the list
+  // (then they are computed again): their wall and fixed-disc impulses are
+  // kept aside in `ahead`, and added by commit() only if the forces stand.
+  struct Ahead {
+    std::uint32_t disc;
+    bool bottom, top;      // in contact with the wall y = 0, y = Ly
+    double f_bottom, f_top;  // the wall's force (dyn)
+  };
+  void forces_ahead(const std::uint32_t* b, const std::uint32_t* e, View s, std::vector<Ahead>& ahead) {
+    for (; b != e; ++b) force_on(*b, s, &ahead);
+  }
+  void commit(const std::vector<Ahead>& ahead) {
     const double dt = m_.dt;
-    wall_bottom_[i] += wall_fb_[i] * dt;
-    wall_top_[i] += wall_ft_[i] * dt;
-    if (fixed_[i]) {
-      fixed_ix_[i] += fx_[i] * dt;
-      fixed_iy_[i] += fy_[i] * dt;
+    for (const Ahead& a : ahead) {
+      const std::size_t i = a.disc;
+      if (a.bottom) wall_bottom_[i] += a.f_bottom * dt;
+      if (a.top) wall_top_[i] += a.f_top * dt;
+      if (fixed_[i]) {
+        fixed_ix_[i] += fx_[i] * dt;
+        fixed_iy_[i] += fy_[i] * dt;
+      }
     }
   }
 
@@ -435,7 +446,6 @@ class ReferenceBackend final : public Backend {
   void final_kick(std::size_t lo, std::size_t hi, View s) {
     const double hdt = 0.5 * m_.dt;
     for (std::size_t i = lo; i < hi; ++i) {
-      commit_impulses(i);
       if (fixed_[i]) continue;
       const int sp = species_[i];
       s.vx[i] += hdt * (fx_[i] * inv_mass_[sp]);
@@ -573,13 +583,17 @@ class ReferenceBackend final : public Backend {
     for (double& f : share_) f /= total;
   }
 
+  // The forces of the initial state: no step has applied them yet, so they
+  // add no impulse.
   void compute_forces_serial() {
-    forces(0, x_.size(), current());
+    std::vector<Ahead> unused;
+    for (std::size_t i = 0; i < x_.size(); ++i) force_on(i, current(), &unused);
   }
 
-  // Force on disc i from its neighbours and the walls, in state s (the wall
-  // forces are kept apart for commit_impulses).
-  void force_on(std::size_t i, View s) {
+  // Force on disc i from its neighbours and the walls, in state s; adds the
+  // wall and fixed-disc impulses over a step to their sums, or, with
+  // `ahead`, keeps them there for commit().
+  void force_on(std::size_t i, View s, std::vector<Ahead>* ahead = nullptr) {
     const double* x_ = s.x;
     const double* y_ = s.y;
     const double* vx_ = s.vx;
@@ -587,7 +601,7 @@ class ReferenceBackend final : public Backend {
     const double xi = x_[i], yi = y_[i], vxi = vx_[i], vyi = vy_[i], ri = radius_[i];
     const int si = species_[i];
     const double kn = m_.kn, Lx = m_.Lx;
-    double fx = 0, fy = 0, fb = 0, ft = 0;
+    double fx = 0, fy = 0;
     for (const std::uint32_t* p = nl_.begin(i); p != nl_.end(i); ++p) {
       const std::uint32_t j = *p;
       const double dx = minimum_image(xi - x_[j], Lx);
@@ -606,18 +620,26 @@ class ReferenceBackend final : public Backend {
       fx += f * nx;
       fy += f * ny;
     }
-    if (yi < ri) {  // wall y = 0, normal +y
-      fb = normal_force(kn, wall_gm_[si], ri - yi, vyi);
-      fy += fb;
+    const double dt = m_.dt;
+    Ahead a{std::uint32_t(i), yi < ri, yi > m_.Ly - ri, 0, 0};
+    if (a.bottom) {  // wall y = 0, normal +y
+      a.f_bottom = normal_force(kn, wall_gm_[si], ri - yi, vyi);
+      fy += a.f_bottom;
+      if (!ahead) wall_bottom_[i] += a.f_bottom * dt;
     }
-    if (yi > m_.Ly - ri) {  // wall y = Ly, normal -y
-      ft = normal_force(kn, wall_gm_[si], yi + ri - m_.Ly, -vyi);
-      fy -= ft;
+    if (a.top) {  // wall y = Ly, normal -y
+      a.f_top = normal_force(kn, wall_gm_[si], yi + ri - m_.Ly, -vyi);
+      fy -= a.f_top;
+      if (!ahead) wall_top_[i] += a.f_top * dt;
     }
     fx_[i] = fx;
     fy_[i] = fy;
-    wall_fb_[i] = fb;
-    wall_ft_[i] = ft;
+    if (ahead) {
+      if (a.bottom || a.top || fixed_[i]) ahead->push_back(a);
+    } else if (fixed_[i]) {
+      fixed_ix_[i] += fx * dt;
+      fixed_iy_[i] += fy * dt;
+    }
   }
 
   double max_overlap() const {
@@ -643,7 +665,6 @@ class ReferenceBackend final : public Backend {
   Doubles xn_, yn_, vxn_, vyn_;  // the second buffer, written by the next step
   Doubles fx_, fy_, radius_, x0_, y0_;
   Doubles wall_bottom_, wall_top_, fixed_ix_, fixed_iy_;  // impulses (dyn s)
-  Doubles wall_fb_, wall_ft_;    // the last computed wall forces, bottom and top (dyn)
   std::vector<std::uint8_t> species_, fixed_;
   std::vector<std::uint32_t> id_;    // internal index -> the caller's disc number
   std::vector<std::uint32_t> slot_;  // the caller's disc number -> internal index
