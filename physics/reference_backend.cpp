@@ -70,67 +70,6 @@ class SpinBarrier {
                 "the futex needs a plain int");
 };
 
-// The split-phase barrier of a threaded step. After writing its discs' new
-// positions (the first half of step s), a thread posts phase s; it then
-// computes the forces that need none of the other threads' discs (its
-// interior discs) and only then waits for the others' posts of phase s
-// before its boundary discs. The wait is thus mostly over before it begins:
-// the time one thread is late is absorbed by the other's interior work.
-// Each post carries one flag bit (here: "a neighbour-list rebuild is due").
-// A thread can be at most one phase ahead of another: it posts s + 1 only
-// after its wait on phase s, so a waiter of phase s sees s - 1, s or s + 1.
-class PhaseBoard {
- public:
-  explicit PhaseBoard(int n) : slots_(std::size_t(n)) {}
-
-  // Phases are counted modulo 2^31; phase 0 is the state before any post.
-  void post(int t, std::uint32_t phase, bool flag) {
-    Slot& s = slots_[std::size_t(t)];
-    s.word.store(((phase & kMask) << 1) | std::uint32_t(flag), std::memory_order_seq_cst);
-    if (s.sleepers.load(std::memory_order_seq_cst) > 0)
-      syscall(SYS_futex, reinterpret_cast<int*>(&s.word), FUTEX_WAKE_PRIVATE, INT_MAX, nullptr, nullptr, 0);
-  }
-
-  // Waits until every thread but t has posted `phase`; returns whether any
-  // of them posted its flag with it. A thread already one phase further did
-  // not post its flag at `phase` (with a flag, every thread stops at the
-  // flag's full barrier, so none can run ahead).
-  bool wait_others(int t, std::uint32_t phase) {
-    bool any = false;
-    for (std::size_t k = 0; k < slots_.size(); ++k)
-      if (int(k) != t) any = wait_one(slots_[k], phase) || any;
-    return any;
-  }
-
- private:
-  static constexpr std::uint32_t kMask = 0x7fffffffu;
-  static constexpr int kSpins = 4000;  // pause instructions before sleeping (about 0.1 ms)
-  struct alignas(64) Slot {  // one cache line per poster
-    std::atomic<std::uint32_t> word{0};  // (phase << 1) | flag; the futex word
-    std::atomic<int> sleepers{0};
-  };
-  static_assert(sizeof(std::atomic<std::uint32_t>) == sizeof(int) &&
-                std::atomic<std::uint32_t>::is_always_lock_free, "the futex needs a plain int");
-
-  static bool wait_one(Slot& s, std::uint32_t phase) {
-    const std::uint32_t before = (phase - 1) & kMask;
-    std::uint32_t w = s.word.load(std::memory_order_acquire);
-    for (int spins = 0; (w >> 1) == before && spins < kSpins; ++spins) {
-      _mm_pause();
-      w = s.word.load(std::memory_order_acquire);
-    }
-    if ((w >> 1) == before) {
-      s.sleepers.fetch_add(1, std::memory_order_seq_cst);
-      while (((w = s.word.load(std::memory_order_seq_cst)) >> 1) == before)
-        syscall(SYS_futex, reinterpret_cast<int*>(&s.word), FUTEX_WAIT_PRIVATE, int(w), nullptr, nullptr, 0);
-      s.sleepers.fetch_sub(1, std::memory_order_relaxed);
-    }
-    return (w >> 1) == (phase & kMask) && (w & 1u);
-  }
-
-  std::vector<Slot> slots_;
-};
-
 // Arrays that two threads write side by side start on a cache line (64 B),
 // so that with thread ranges split at multiples of 8 discs no line holds
 // discs of two threads (a line both write every step would bounce between
@@ -217,7 +156,7 @@ class ReferenceBackend final : public Backend {
     // Two buffers of positions and velocities: step k reads one and writes
     // the other, so the forces of step k (which read the written buffer)
     // never race with the moves of step k + 1 (which write the first one):
-    // one synchronisation per step is enough.
+    // one barrier per step is enough.
     const View a = view(x_, y_, vx_, vy_), b = view(xn_, yn_, vxn_, vyn_);
     if (nthreads == 1) {
       View in = a, out = b;
@@ -230,47 +169,35 @@ class ReferenceBackend final : public Backend {
       final_kick(0, n, in);
     } else {
       // One parallel region for the whole block; each thread owns a range
-      // of discs, which changes only at a neighbour-list rebuild. Per step:
-      // first half of its discs, post, interior forces, wait for the
-      // others' posts, boundary forces (see PhaseBoard). The interior
-      // forces are computed before it is known whether another thread's
-      // discs call for a rebuild; after a rebuild all forces are computed
-      // again, so they only ever count once.
-      PhaseBoard board(nthreads);
+      // of discs, which changes only at a neighbour-list rebuild.
+      std::vector<double> thread_max(std::size_t(nthreads) * 16, 0.0);  // [parity][thread], padded
       SpinBarrier barrier(nthreads);
       omp_set_dynamic(0);
 #pragma omp parallel num_threads(nthreads)
       {
-        const int t = omp_get_thread_num();
-        std::size_t lo = split_[std::size_t(t)], hi = split_[std::size_t(t) + 1];
+        const std::size_t t = std::size_t(omp_get_thread_num());
+        std::size_t lo = split_[t], hi = split_[t + 1];
         View in = a, out = b;
-        Busy& busy = busy_[std::size_t(t)];
-        std::vector<Ahead> ahead;  // this thread's own (on its stack: no line shared with another thread)
+        Busy& busy = busy_[t];
         for (std::uint64_t s = 0; s < nsteps; ++s) {
-          const std::uint32_t phase = std::uint32_t(s + 1);
+          double* mx = thread_max.data() + (s & 1) * std::size_t(nthreads) * 8;
           const std::uint64_t c0 = __rdtsc();
-          const bool mine = first_half(lo, hi, step_ + s, s > 0, in, out) > rebuild_trigger();
-          board.post(t, phase, mine);
-          ahead.clear();
-          if (!mine) forces_ahead(force_order_.data() + lo, force_order_.data() + inner_end_[std::size_t(t)], out, ahead);
+          mx[t * 8] = first_half(lo, hi, step_ + s, s > 0, in, out);
           busy.cycles += __rdtsc() - c0;
-          const bool due = board.wait_others(t, phase) || mine;  // the same on every thread
-          std::uint64_t c1 = __rdtsc();
-          if (due) {
-            barrier.wait();  // every thread is done with the old list
+          barrier.wait();
+          double all = 0;
+          for (int k = 0; k < nthreads; ++k) all = std::max(all, mx[std::size_t(k) * 8]);
+          if (all > rebuild_trigger()) {
             if (t == 0) {
               rebalance();
               rebuild(out);
             }
             barrier.wait();
-            lo = split_[std::size_t(t)];
-            hi = split_[std::size_t(t) + 1];
-            c1 = __rdtsc();  // the rebuild is not the work of this thread's range
-            forces_listed(force_order_.data() + lo, force_order_.data() + hi, out);
-          } else {
-            commit(ahead);
-            forces_listed(force_order_.data() + inner_end_[std::size_t(t)], force_order_.data() + hi, out);
+            lo = split_[t];
+            hi = split_[t + 1];
           }
+          const std::uint64_t c1 = __rdtsc();
+          forces(lo, hi, out);
           busy.cycles += __rdtsc() - c1;
           ++busy.steps;
           std::swap(in, out);
@@ -412,34 +339,7 @@ class ReferenceBackend final : public Backend {
   }
 
   void forces(std::size_t lo, std::size_t hi, View s) {
-    for (std::size_t i = lo; i < hi; ++i) force_on(i, s);
-  }
-  void forces_listed(const std::uint32_t* b, const std::uint32_t* e, View s) {
-    for (; b != e; ++b) force_on(*b, s);
-  }
-
-  // Forces computed before it is known whether the step rebuilds the list
-  // (then they are computed again): their wall and fixed-disc impulses are
-  // kept aside in `ahead`, and added by commit() only if the forces stand.
-  struct Ahead {
-    std::uint32_t disc;
-    bool bottom, top;      // in contact with the wall y = 0, y = Ly
-    double f_bottom, f_top;  // the wall's force (dyn)
-  };
-  void forces_ahead(const std::uint32_t* b, const std::uint32_t* e, View s, std::vector<Ahead>& ahead) {
-    for (; b != e; ++b) force_on(*b, s, &ahead);
-  }
-  void commit(const std::vector<Ahead>& ahead) {
-    const double dt = m_.dt;
-    for (const Ahead& a : ahead) {
-      const std::size_t i = a.disc;
-      if (a.bottom) wall_bottom_[i] += a.f_bottom * dt;
-      if (a.top) wall_top_[i] += a.f_top * dt;
-      if (fixed_[i]) {
-        fixed_ix_[i] += fx_[i] * dt;
-        fixed_iy_[i] += fy_[i] * dt;
-      }
-    }
+    for (std::size_t i = lo; i < hi; ++i) force_on(i, m_.dt, s);
   }
 
   // The last B of a block, so that read_state sees full-step velocities.
@@ -536,22 +436,6 @@ class ReferenceBackend final : public Backend {
         target += total * share_[std::size_t(next++)];
       }
     }
-    // Each thread's discs in the order its forces are computed: first those
-    // whose neighbours are all its own (interior), then the others.
-    force_order_.resize(n);
-    inner_end_.assign(std::size_t(threads_), 0);
-    for (int t = 0; t < threads_; ++t) {
-      const std::size_t lo = split_[t], hi = split_[t + 1];
-      std::size_t k = lo;
-      auto own = [&](std::size_t i) {
-        return std::all_of(nl_.begin(i), nl_.end(i), [&](std::uint32_t j) { return j >= lo && j < hi; });
-      };
-      for (std::size_t i = lo; i < hi; ++i)
-        if (own(i)) force_order_[k++] = std::uint32_t(i);
-      inner_end_[std::size_t(t)] = k;
-      for (std::size_t i = lo; i < hi; ++i)
-        if (!own(i)) force_order_[k++] = std::uint32_t(i);
-    }
     range_work_.assign(std::size_t(threads_), 0.0);
     for (int t = 0; t < threads_; ++t)
       for (std::size_t i = split_[t]; i < split_[t + 1]; ++i)
@@ -583,17 +467,13 @@ class ReferenceBackend final : public Backend {
     for (double& f : share_) f /= total;
   }
 
-  // The forces of the initial state: no step has applied them yet, so they
-  // add no impulse.
   void compute_forces_serial() {
-    std::vector<Ahead> unused;
-    for (std::size_t i = 0; i < x_.size(); ++i) force_on(i, current(), &unused);
+    for (std::size_t i = 0; i < x_.size(); ++i) force_on(i, 0.0, current());
   }
 
-  // Force on disc i from its neighbours and the walls, in state s; adds the
-  // wall and fixed-disc impulses over a step to their sums, or, with
-  // `ahead`, keeps them there for commit().
-  void force_on(std::size_t i, View s, std::vector<Ahead>* ahead = nullptr) {
+  // Force on disc i from its neighbours and the walls, in state s;
+  // accumulates the wall and fixed-disc impulses over dt (s).
+  void force_on(std::size_t i, double dt, View s) {
     const double* x_ = s.x;
     const double* y_ = s.y;
     const double* vx_ = s.vx;
@@ -620,23 +500,19 @@ class ReferenceBackend final : public Backend {
       fx += f * nx;
       fy += f * ny;
     }
-    const double dt = m_.dt;
-    Ahead a{std::uint32_t(i), yi < ri, yi > m_.Ly - ri, 0, 0};
-    if (a.bottom) {  // wall y = 0, normal +y
-      a.f_bottom = normal_force(kn, wall_gm_[si], ri - yi, vyi);
-      fy += a.f_bottom;
-      if (!ahead) wall_bottom_[i] += a.f_bottom * dt;
+    if (yi < ri) {  // wall y = 0, normal +y
+      const double f = normal_force(kn, wall_gm_[si], ri - yi, vyi);
+      fy += f;
+      wall_bottom_[i] += f * dt;
     }
-    if (a.top) {  // wall y = Ly, normal -y
-      a.f_top = normal_force(kn, wall_gm_[si], yi + ri - m_.Ly, -vyi);
-      fy -= a.f_top;
-      if (!ahead) wall_top_[i] += a.f_top * dt;
+    if (yi > m_.Ly - ri) {  // wall y = Ly, normal -y
+      const double f = normal_force(kn, wall_gm_[si], yi + ri - m_.Ly, -vyi);
+      fy -= f;
+      wall_top_[i] += f * dt;
     }
     fx_[i] = fx;
     fy_[i] = fy;
-    if (ahead) {
-      if (a.bottom || a.top || fixed_[i]) ahead->push_back(a);
-    } else if (fixed_[i]) {
+    if (fixed_[i]) {
       fixed_ix_[i] += fx * dt;
       fixed_iy_[i] += fy * dt;
     }
@@ -674,8 +550,6 @@ class ReferenceBackend final : public Backend {
   NeighborList nl_;
   int threads_ = 1;                  // worker threads actually used
   std::vector<std::size_t> split_;   // thread t owns discs [split_[t], split_[t+1])
-  std::vector<std::uint32_t> force_order_;  // thread t's discs at [split_[t], split_[t+1]): interior first
-  std::vector<std::size_t> inner_end_;      // thread t's interior discs end at force_order_[inner_end_[t]]
   static constexpr double kDiscWork = 4.0;  // cost of a disc's own update, in neighbour entries (1)
   std::vector<double> share_;        // fraction of the work each thread gets (1)
   std::vector<double> range_work_;   // work of each thread's range per step (neighbour entries)
