@@ -4,8 +4,10 @@
 #include "observables.hpp"
 #include "run.hpp"
 
+#include <immintrin.h>
 #include <pthread.h>
 #include <sched.h>
+#include <x86intrin.h>
 
 #include <algorithm>
 #include <atomic>
@@ -43,6 +45,49 @@ bool on_core(int core, const std::function<void()>& f) {
   f();
   pthread_setaffinity_np(pthread_self(), sizeof old, &old);
   return true;
+}
+
+// What one cache line costs to go from core a to core b and back: two
+// threads pinned to a and b pass a counter back and forth through two
+// lines. Returns (time-stamp counter ticks, ns) per round trip; zeros if a
+// core cannot be pinned.
+std::pair<double, double> core_round_trip(int a, int b) {
+  constexpr int kTrips = 100000;
+  struct alignas(64) Line { std::atomic<int> v{0}; };
+  Line ping, pong;
+  std::atomic<bool> pinned{true};
+  std::thread echo([&] {
+    if (!on_core(b, [&] {
+          for (int i = 1; i <= kTrips; ++i) {
+            while (ping.v.load(std::memory_order_acquire) != i) _mm_pause();
+            pong.v.store(i, std::memory_order_release);
+          }
+        })) {
+      pinned = false;
+      pong.v.store(-1);
+    }
+  });
+  std::uint64_t ticks = 0;
+  double seconds = 0;
+  const bool here = on_core(a, [&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::uint64_t c0 = __rdtsc();
+    for (int i = 1; i <= kTrips && pinned; ++i) {
+      ping.v.store(i, std::memory_order_release);
+      while (pong.v.load(std::memory_order_acquire) != i && pinned) _mm_pause();
+    }
+    ticks = __rdtsc() - c0;
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  });
+  if (!here) {  // let the echo thread finish
+    for (int i = 1; i <= kTrips && pinned; ++i) {
+      ping.v.store(i, std::memory_order_release);
+      while (pong.v.load(std::memory_order_acquire) != i && pinned) _mm_pause();
+    }
+  }
+  echo.join();
+  if (!here || !pinned) return {0, 0};
+  return {double(ticks) / kTrips, 1e9 * seconds / kTrips};
 }
 
 // Throughput of `copies` independent single-thread runs at once, copy k
@@ -117,6 +162,7 @@ int bench_command(const BenchOptions& o) {
               s.source.c_str(), s.backend.c_str(), init.size(), s.backend_dt(),
               static_cast<unsigned long long>(steps));
   // One measurement: particle-steps per second and the final state's hash.
+  std::map<int, std::vector<Backend::PhaseTime>> profile;  // of each thread count's first round
   auto measure = [&](int threads, double& rate, std::uint64_t& h) {
     auto b = make_backend(s, warm, threads);
     const auto t0 = clock::now();
@@ -126,6 +172,7 @@ int bench_command(const BenchOptions& o) {
     b->read_state(end);
     h = state_hash(end);
     rate = double(steps) * n / w;
+    if (!profile.count(threads)) profile[threads] = b->profile();
     return w;
   };
   const int tmax = *std::max_element(o.threads.begin(), o.threads.end());
@@ -186,6 +233,19 @@ int bench_command(const BenchOptions& o) {
                   "do x%.2f, the most this machine allows; %.0f%% of that reached\n",
                   t, best[t] / one, one, t, copies_best[t] / one, 100.0 * best[t] / copies_best[t]);
     }
+  }
+  for (const auto& [t, phases] : profile) {
+    if (phases.empty()) continue;
+    double all = 0;
+    for (const auto& p : phases) all += p.ticks_per_step;
+    std::printf("profile, threads %d (first round; time-stamp counter ticks per step, per thread):", t);
+    for (const auto& p : phases) std::printf("  %s %.0f (%.0f%%)", p.phase.c_str(), p.ticks_per_step, 100.0 * p.ticks_per_step / all);
+    std::printf("\n");
+  }
+  if (cores.size() >= 2) {
+    const auto [ticks, ns] = core_round_trip(cores[0], cores[1]);
+    if (ticks > 0)
+      std::printf("one cache line from core %d to core %d and back: %.0f ticks (%.0f ns)\n", cores[0], cores[1], ticks, ns);
   }
   std::printf("final states %s across thread counts\n", same ? "bit-identical" : "DIFFER");
   return same ? 0 : 1;

@@ -112,6 +112,16 @@ class Backend {
   virtual std::vector<std::uint8_t> save() const = 0;
   virtual void restore(const std::vector<std::uint8_t>& blob) = 0;
 
+  // Where the steps' time went, phase by phase, over every advance() since
+  // the backend was made: time-stamp counter ticks per step, averaged over
+  // the worker threads (a tick is a fixed fraction of a second, not a core
+  // cycle). Empty for a backend that does not time its phases.
+  struct PhaseTime {
+    std::string phase;
+    double ticks_per_step = 0;  // (1)
+  };
+  virtual std::vector<PhaseTime> profile() const { return {}; }
+
   double time() const { return double(step_count()) * model().dt; }
 };
 

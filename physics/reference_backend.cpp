@@ -160,10 +160,17 @@ class ReferenceBackend final : public Backend {
     const View a = view(x_, y_, vx_, vy_), b = view(xn_, yn_, vxn_, vyn_);
     if (nthreads == 1) {
       View in = a, out = b;
+      Busy& busy = busy_[0];
       for (std::uint64_t s = 0; s < nsteps; ++s) {
+        const std::uint64_t c0 = __rdtsc();
         const double d2 = first_half(0, n, step_ + s, s > 0, in, out);
+        const std::uint64_t c1 = __rdtsc();
         if (d2 > rebuild_trigger()) rebuild(out);
+        const std::uint64_t c2 = __rdtsc();
         forces(0, n, out);
+        busy.first_half += c1 - c0;
+        rebuild_ticks_ += c2 - c1;
+        busy.forces += __rdtsc() - c2;
         std::swap(in, out);
       }
       final_kick(0, n, in);
@@ -183,22 +190,31 @@ class ReferenceBackend final : public Backend {
           double* mx = thread_max.data() + (s & 1) * std::size_t(nthreads) * 8;
           const std::uint64_t c0 = __rdtsc();
           mx[t * 8] = first_half(lo, hi, step_ + s, s > 0, in, out);
-          busy.cycles += __rdtsc() - c0;
+          const std::uint64_t c0e = __rdtsc();
+          busy.cycles += c0e - c0;
+          busy.first_half += c0e - c0;
           barrier.wait();
           double all = 0;
           for (int k = 0; k < nthreads; ++k) all = std::max(all, mx[std::size_t(k) * 8]);
           if (all > rebuild_trigger()) {
             if (t == 0) {
+              const std::uint64_t r0 = __rdtsc();
               rebalance();
               rebuild(out);
+              last_rebuild_ticks_ = __rdtsc() - r0;
+              rebuild_ticks_ += last_rebuild_ticks_;
             }
             barrier.wait();
+            busy.wait -= last_rebuild_ticks_;  // every thread spent it on the rebuild, not at the barrier
             lo = split_[t];
             hi = split_[t + 1];
           }
           const std::uint64_t c1 = __rdtsc();
+          busy.wait += c1 - c0e;
           forces(lo, hi, out);
-          busy.cycles += __rdtsc() - c1;
+          const std::uint64_t c2 = __rdtsc();
+          busy.cycles += c2 - c1;
+          busy.forces += c2 - c1;
           ++busy.steps;
           std::swap(in, out);
         }
@@ -210,6 +226,23 @@ class ReferenceBackend final : public Backend {
       std::swap(x_, xn_); std::swap(y_, yn_); std::swap(vx_, vxn_); std::swap(vy_, vyn_);
     }
     step_ += nsteps;
+    profiled_steps_ += nsteps;
+  }
+
+  std::vector<PhaseTime> profile() const override {
+    if (profiled_steps_ == 0) return {};
+    double fh = 0, f = 0, w = 0;
+    for (const Busy& b : busy_) {
+      fh += double(b.first_half);
+      f += double(b.forces);
+      w += double(std::int64_t(b.wait));
+    }
+    const double per = 1.0 / (double(profiled_steps_) * double(threads_));
+    std::vector<PhaseTime> p = {{"kick, drift, drag and noise", fh * per}, {"contact forces", f * per}};
+    if (threads_ > 1) p.push_back({"waiting at the step barrier", w * per});
+    // One thread rebuilds while the others wait: the phases add up to a step.
+    p.push_back({"neighbour-list rebuilds (one thread)", double(rebuild_ticks_) / double(profiled_steps_)});
+    return p;
   }
 
   // Everything the next step reads. The neighbour list is rebuilt from the
@@ -461,7 +494,7 @@ class ReferenceBackend final : public Backend {
     for (std::size_t t = 0; t < nt; ++t) {
       // Half-way to the measured shares, and no thread below a quarter of an even share.
       share_[t] = std::max(0.25 / double(nt), 0.5 * share_[t] + 0.5 * speed[t] / sum);
-      busy_[t] = Busy{};
+      busy_[t].cycles = busy_[t].steps = 0;
     }
     const double total = std::accumulate(share_.begin(), share_.end(), 0.0);
     for (double& f : share_) f /= total;
@@ -556,9 +589,14 @@ class ReferenceBackend final : public Backend {
   struct alignas(64) Busy {          // one cache line per thread
     std::uint64_t cycles = 0;        // time stamp counter cycles spent working since the last split
     std::uint64_t steps = 0;
+    // For profile(), never reset (time stamp counter ticks):
+    std::uint64_t first_half = 0, forces = 0;
+    std::uint64_t wait = 0;          // modulo 2^64: rebuilds are subtracted from it
   };
   std::vector<Busy> busy_;
   std::uint64_t step_ = 0, diag_step_ = 0;
+  std::uint64_t profiled_steps_ = 0, rebuild_ticks_ = 0;  // for profile() (steps, ticks)
+  std::uint64_t last_rebuild_ticks_ = 0;                  // written by thread 0 before the barrier after it
 };
 
 }  // namespace

@@ -43,6 +43,31 @@ TEST(Determinism, ThreadCountDoesNotChangeBits) {
   EXPECT_GT(bottom[0], 0.0);  // discs did press on the wall: the sums compared are not all zero
 }
 
+// The reference times its phases for `trayseg bench`: every phase of a
+// step is named, and each took time (the run rebuilds its list).
+TEST(Determinism, ReferenceProfileNamesEachPhaseOfAStep) {
+  const Scenario s = load_scenario(std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml", {});
+  const DiscState init = build_initial_state(s);
+  for (int threads : {1, 2}) {
+    auto b = make_backend(s, init, threads);
+    EXPECT_TRUE(b->profile().empty()) << "no step yet";
+    b->advance(6000);
+    const auto p = b->profile();
+    std::vector<std::string> names;
+    for (const auto& ph : p) {
+      names.push_back(ph.phase);
+      if (ph.phase != "waiting at the step barrier") {
+        EXPECT_GT(ph.ticks_per_step, 0.0) << ph.phase;
+      }
+      EXPECT_GE(ph.ticks_per_step, 0.0) << ph.phase;
+    }
+    std::vector<std::string> want = {"kick, drift, drag and noise", "contact forces"};
+    if (threads > 1) want.push_back("waiting at the step barrier");
+    want.push_back("neighbour-list rebuilds (one thread)");
+    EXPECT_EQ(names, want) << "threads " << threads;
+  }
+}
+
 // Splitting a run into chunks does not change it either.
 TEST(Determinism, ChunkingDoesNotChangeBits) {
   Scenario s = load_scenario(std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml", {});
