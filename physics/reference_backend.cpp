@@ -38,30 +38,45 @@ namespace {
 // of microseconds, far less than a futex wake-up), then sleeps on a futex,
 // so that a machine with more runnable threads than cores (a shared one)
 // does not lose whole scheduler time slices to a spinning waiter.
+//
+// Each arrival may raise a flag; every thread leaves with the OR of all of
+// them. The flags travel in the counter and in the word the waiters spin
+// on, so that the OR costs no cache line beyond the barrier's own (one
+// line from core to core costs about 500 ns on the machines this runs on;
+// `trayseg bench` prints it).
 class SpinBarrier {
  public:
   explicit SpinBarrier(int n) : n_(n) {}
-  void wait() {
-    const int sense = 1 - sense_.load(std::memory_order_relaxed);
-    if (count_.fetch_add(1, std::memory_order_acq_rel) + 1 == n_) {
+  bool wait(bool flag = false) {
+    const int sense = 1 - (sense_.load(std::memory_order_relaxed) & kSense);
+    const int add = 1 + (flag ? kFlag : 0);
+    const int before = count_.fetch_add(add, std::memory_order_acq_rel);
+    if ((before & kCount) + 1 == n_) {
+      const int any = ((before + add) & ~kCount) ? kAny : 0;
       count_.store(0, std::memory_order_relaxed);
-      sense_.store(sense, std::memory_order_seq_cst);
+      sense_.store(sense | any, std::memory_order_seq_cst);
       if (sleepers_.load(std::memory_order_seq_cst) > 0)
         syscall(SYS_futex, reinterpret_cast<int*>(&sense_), FUTEX_WAKE_PRIVATE, INT_MAX, nullptr, nullptr, 0);
-      return;
+      return any != 0;
     }
-    for (int spins = 0; spins < kSpins; ++spins) {
-      if (sense_.load(std::memory_order_acquire) == sense) return;
+    int w = sense_.load(std::memory_order_acquire);
+    for (int spins = 0; (w & kSense) != sense && spins < kSpins; ++spins) {
       _mm_pause();
+      w = sense_.load(std::memory_order_acquire);
     }
-    sleepers_.fetch_add(1, std::memory_order_seq_cst);
-    while (sense_.load(std::memory_order_seq_cst) != sense)
-      syscall(SYS_futex, reinterpret_cast<int*>(&sense_), FUTEX_WAIT_PRIVATE, 1 - sense, nullptr, nullptr, 0);
-    sleepers_.fetch_sub(1, std::memory_order_relaxed);
+    if ((w & kSense) != sense) {
+      sleepers_.fetch_add(1, std::memory_order_seq_cst);
+      while (((w = sense_.load(std::memory_order_seq_cst)) & kSense) != sense)
+        syscall(SYS_futex, reinterpret_cast<int*>(&sense_), FUTEX_WAIT_PRIVATE, w, nullptr, nullptr, 0);
+      sleepers_.fetch_sub(1, std::memory_order_relaxed);
+    }
+    return (w & kAny) != 0;
   }
 
  private:
   static constexpr int kSpins = 4000;  // pause instructions before sleeping (about 0.1 ms)
+  static constexpr int kCount = 0xffff, kFlag = 1 << 16;  // count_: arrivals, and flags above them
+  static constexpr int kSense = 1, kAny = 2;              // sense_: the phase's sense and the flags' OR
   const int n_;
   std::atomic<int> count_{0};
   std::atomic<int> sense_{0};  // the futex word
@@ -177,7 +192,6 @@ class ReferenceBackend final : public Backend {
     } else {
       // One parallel region for the whole block; each thread owns a range
       // of discs, which changes only at a neighbour-list rebuild.
-      std::vector<double> thread_max(std::size_t(nthreads) * 16, 0.0);  // [parity][thread], padded
       SpinBarrier barrier(nthreads);
       omp_set_dynamic(0);
 #pragma omp parallel num_threads(nthreads)
@@ -187,16 +201,12 @@ class ReferenceBackend final : public Backend {
         View in = a, out = b;
         Busy& busy = busy_[t];
         for (std::uint64_t s = 0; s < nsteps; ++s) {
-          double* mx = thread_max.data() + (s & 1) * std::size_t(nthreads) * 8;
           const std::uint64_t c0 = __rdtsc();
-          mx[t * 8] = first_half(lo, hi, step_ + s, s > 0, in, out);
+          const bool moved = first_half(lo, hi, step_ + s, s > 0, in, out) > rebuild_trigger();
           const std::uint64_t c0e = __rdtsc();
           busy.cycles += c0e - c0;
           busy.first_half += c0e - c0;
-          barrier.wait();
-          double all = 0;
-          for (int k = 0; k < nthreads; ++k) all = std::max(all, mx[std::size_t(k) * 8]);
-          if (all > rebuild_trigger()) {
+          if (barrier.wait(moved)) {  // some thread's discs moved far enough for a rebuild
             if (t == 0) {
               const std::uint64_t r0 = __rdtsc();
               rebalance();
