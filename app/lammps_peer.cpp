@@ -5,6 +5,7 @@
 #include "export_lammps.hpp"
 #include "guard.hpp"
 #include "observables.hpp"
+#include "shell.hpp"
 
 #include <sys/wait.h>
 
@@ -25,13 +26,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kContactStart = 2e-3;  // s: every collision case touches at this time
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
 
 // The schema's defaults (the paper's model), discs given in memory.
 Scenario base_scenario(double dt) {
@@ -108,8 +102,8 @@ LammpsRun run_lammps(const LammpsPeer& p, const Scenario& s, const DiscState& in
   std::ofstream(dir / kLammpsScript) << deck.script;
   std::ofstream(dir / kLammpsData) << deck.data;
   // Open MPI refuses root without these (lmp is an MPI program even on one rank).
-  const std::string cmd = "cd " + quote(dir.string()) +
-                          " && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + quote(p.lmp) +
+  const std::string cmd = "cd " + shell_quote(dir.string()) +
+                          " && OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 " + shell_quote(p.lmp) +
                           " -in " + kLammpsScript + " -log log.lammps > screen.txt 2>&1";
   const int rc = std::system(cmd.c_str());
   const std::string log = read_text(dir / "log.lammps");

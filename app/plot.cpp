@@ -1,18 +1,12 @@
 #include "plot.hpp"
 
+#include "shell.hpp"
+
 #include <cstdlib>
 #include <fstream>
 #include <sys/wait.h>
 
 namespace trayseg {
-
-namespace {
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-}  // namespace
 
 PlotResult gnuplot_figure(const std::filesystem::path& dir, const std::string& name, const std::string& script) {
   PlotResult r;
