@@ -7,7 +7,6 @@
 #include <immintrin.h>
 #include <pthread.h>
 #include <sched.h>
-#include <x86intrin.h>
 
 #include <algorithm>
 #include <atomic>
@@ -69,7 +68,7 @@ std::pair<double, double> core_round_trip(int a, int b) {
   });
   std::uint64_t ticks = 0;
   double seconds = 0;
-  const bool here = on_core(a, [&] {
+  const std::function<void()> trips = [&] {
     const auto t0 = std::chrono::steady_clock::now();
     const std::uint64_t c0 = __rdtsc();
     for (int i = 1; i <= kTrips && pinned; ++i) {
@@ -78,13 +77,9 @@ std::pair<double, double> core_round_trip(int a, int b) {
     }
     ticks = __rdtsc() - c0;
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  });
-  if (!here) {  // let the echo thread finish
-    for (int i = 1; i <= kTrips && pinned; ++i) {
-      ping.v.store(i, std::memory_order_release);
-      while (pong.v.load(std::memory_order_acquire) != i && pinned) _mm_pause();
-    }
-  }
+  };
+  const bool here = on_core(a, trips);
+  if (!here) trips();  // unpinned, only so that the echo thread finishes
   echo.join();
   if (!here || !pinned) return {0, 0};
   return {double(ticks) / kTrips, 1e9 * seconds / kTrips};

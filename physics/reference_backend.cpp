@@ -204,7 +204,6 @@ class ReferenceBackend final : public Backend {
           const std::uint64_t c0 = __rdtsc();
           const bool moved = first_half(lo, hi, step_ + s, s > 0, in, out) > rebuild_trigger();
           const std::uint64_t c0e = __rdtsc();
-          busy.cycles += c0e - c0;
           busy.first_half += c0e - c0;
           if (barrier.wait(moved)) {  // some thread's discs moved far enough for a rebuild
             if (t == 0) {
@@ -222,9 +221,7 @@ class ReferenceBackend final : public Backend {
           const std::uint64_t c1 = __rdtsc();
           busy.wait += c1 - c0e;
           forces(lo, hi, out);
-          const std::uint64_t c2 = __rdtsc();
-          busy.cycles += c2 - c1;
-          busy.forces += c2 - c1;
+          busy.forces += __rdtsc() - c1;
           ++busy.steps;
           std::swap(in, out);
         }
@@ -497,14 +494,16 @@ class ReferenceBackend final : public Backend {
     double sum = 0;
     for (std::size_t t = 0; t < nt; ++t) {
       const Busy& b = busy_[t];
-      if (b.steps == 0 || b.cycles == 0 || range_work_[t] <= 0) return;  // nothing measured yet
-      speed[t] = range_work_[t] * double(b.steps) / double(b.cycles);
+      const std::uint64_t ticks = b.working() - b.working_at_split;
+      if (b.steps == 0 || ticks == 0 || range_work_[t] <= 0) return;  // nothing measured yet
+      speed[t] = range_work_[t] * double(b.steps) / double(ticks);
       sum += speed[t];
     }
     for (std::size_t t = 0; t < nt; ++t) {
       // Half-way to the measured shares, and no thread below a quarter of an even share.
       share_[t] = std::max(0.25 / double(nt), 0.5 * share_[t] + 0.5 * speed[t] / sum);
-      busy_[t].cycles = busy_[t].steps = 0;
+      busy_[t].working_at_split = busy_[t].working();
+      busy_[t].steps = 0;
     }
     const double total = std::accumulate(share_.begin(), share_.end(), 0.0);
     for (double& f : share_) f /= total;
@@ -597,11 +596,12 @@ class ReferenceBackend final : public Backend {
   std::vector<double> share_;        // fraction of the work each thread gets (1)
   std::vector<double> range_work_;   // work of each thread's range per step (neighbour entries)
   struct alignas(64) Busy {          // one cache line per thread
-    std::uint64_t cycles = 0;        // time stamp counter cycles spent working since the last split
-    std::uint64_t steps = 0;
-    // For profile(), never reset (time stamp counter ticks):
+    // Time stamp counter ticks since the backend was made (profile() reads them):
     std::uint64_t first_half = 0, forces = 0;
     std::uint64_t wait = 0;          // modulo 2^64: rebuilds are subtracted from it
+    std::uint64_t working() const { return first_half + forces; }
+    // For rebalance(): ticks working at the last split, and steps since it.
+    std::uint64_t working_at_split = 0, steps = 0;
   };
   std::vector<Busy> busy_;
   std::uint64_t step_ = 0, diag_step_ = 0;
