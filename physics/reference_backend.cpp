@@ -34,55 +34,65 @@
 namespace trayseg {
 namespace {
 
-// A sense-reversing barrier that spins for a while (a step takes only tens
-// of microseconds, far less than a futex wake-up), then sleeps on a futex,
-// so that a machine with more runnable threads than cores (a shared one)
-// does not lose whole scheduler time slices to a spinning waiter.
+// A barrier in which each thread announces its arrival in a cache line of
+// its own and reads the others' lines: on the critical path one line goes
+// from the last arriver's core to each waiter's, and no line is written by
+// two cores (a shared counter would cross between the cores two or three
+// times per barrier; one line from core to core costs about 500 ns on the
+// machines this runs on, `trayseg bench` prints it). Waiters spin for a
+// while (a step takes only tens of microseconds, far less than a futex
+// wake-up), then sleep on a futex, so that a machine with more runnable
+// threads than cores does not lose whole time slices to a spinning waiter.
 //
 // Each arrival may raise a flag; every thread leaves with the OR of all of
-// them. The flags travel in the counter and in the word the waiters spin
-// on, so that the OR costs no cache line beyond the barrier's own (one
-// line from core to core costs about 500 ns on the machines this runs on;
-// `trayseg bench` prints it).
+// them. A thread's word holds its arrival count (epoch), the flag it
+// raised and the one of its previous arrival: a faster thread may already
+// have arrived at the next barrier when a slower one reads its word.
 class SpinBarrier {
  public:
-  explicit SpinBarrier(int n) : n_(n) {}
-  bool wait(bool flag = false) {
-    const int sense = 1 - (sense_.load(std::memory_order_relaxed) & kSense);
-    const int add = 1 + (flag ? kFlag : 0);
-    const int before = count_.fetch_add(add, std::memory_order_acq_rel);
-    if ((before & kCount) + 1 == n_) {
-      const int any = ((before + add) & ~kCount) ? kAny : 0;
-      count_.store(0, std::memory_order_relaxed);
-      sense_.store(sense | any, std::memory_order_seq_cst);
-      if (sleepers_.load(std::memory_order_seq_cst) > 0)
-        syscall(SYS_futex, reinterpret_cast<int*>(&sense_), FUTEX_WAKE_PRIVATE, INT_MAX, nullptr, nullptr, 0);
-      return any != 0;
+  explicit SpinBarrier(int n) : slots_(std::size_t(n)) {}
+  bool wait(int t, bool flag = false) {
+    std::atomic<std::uint32_t>& mine = slots_[std::size_t(t)].word;
+    const std::uint32_t old = mine.load(std::memory_order_relaxed);
+    const std::uint32_t e = ((old >> 2) + 1) & kEpochMask;
+    // seq_cst: the store must be visible before sleepers_ is read (a sleeper
+    // increments sleepers_, then checks the word).
+    mine.store((e << 2) | ((old & 1) << 1) | (flag ? 1 : 0), std::memory_order_seq_cst);
+    if (sleepers_.load(std::memory_order_seq_cst) > 0)
+      syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&mine), FUTEX_WAKE_PRIVATE, INT_MAX, nullptr, nullptr, 0);
+    bool any = flag;
+    for (std::size_t u = 0; u < slots_.size(); ++u) {
+      if (u == std::size_t(t)) continue;
+      std::atomic<std::uint32_t>& theirs = slots_[u].word;
+      // Their epoch is e - 1 (not arrived), e, or e + 1 (arrived, and already at the next barrier).
+      auto arrived = [e](std::uint32_t w) { return ((e - (w >> 2)) & kEpochMask) != 1; };
+      std::uint32_t w = theirs.load(std::memory_order_acquire);
+      for (int spins = 0; !arrived(w) && spins < kSpins; ++spins) {
+        _mm_pause();
+        w = theirs.load(std::memory_order_acquire);
+      }
+      if (!arrived(w)) {
+        sleepers_.fetch_add(1, std::memory_order_seq_cst);
+        while (!arrived(w = theirs.load(std::memory_order_seq_cst)))
+          syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&theirs), FUTEX_WAIT_PRIVATE, w, nullptr, nullptr, 0);
+        sleepers_.fetch_sub(1, std::memory_order_relaxed);
+      }
+      any = any || ((w >> 2) == e ? (w & 1) : (w >> 1) & 1);
     }
-    int w = sense_.load(std::memory_order_acquire);
-    for (int spins = 0; (w & kSense) != sense && spins < kSpins; ++spins) {
-      _mm_pause();
-      w = sense_.load(std::memory_order_acquire);
-    }
-    if ((w & kSense) != sense) {
-      sleepers_.fetch_add(1, std::memory_order_seq_cst);
-      while (((w = sense_.load(std::memory_order_seq_cst)) & kSense) != sense)
-        syscall(SYS_futex, reinterpret_cast<int*>(&sense_), FUTEX_WAIT_PRIVATE, w, nullptr, nullptr, 0);
-      sleepers_.fetch_sub(1, std::memory_order_relaxed);
-    }
-    return (w & kAny) != 0;
+    return any;
   }
 
  private:
   static constexpr int kSpins = 4000;  // pause instructions before sleeping (about 0.1 ms)
-  static constexpr int kCount = 0xffff, kFlag = 1 << 16;  // count_: arrivals, and flags above them
-  static constexpr int kSense = 1, kAny = 2;              // sense_: the phase's sense and the flags' OR
-  const int n_;
-  std::atomic<int> count_{0};
-  std::atomic<int> sense_{0};  // the futex word
-  std::atomic<int> sleepers_{0};
-  static_assert(sizeof(std::atomic<int>) == sizeof(int) && std::atomic<int>::is_always_lock_free,
-                "the futex needs a plain int");
+  static constexpr std::uint32_t kEpochMask = (1u << 30) - 1;  // epochs count modulo 2^30
+  struct alignas(64) Slot {
+    std::atomic<std::uint32_t> word{0};  // epoch << 2 | previous flag << 1 | flag; the futex word
+  };
+  std::vector<Slot> slots_;
+  alignas(64) std::atomic<int> sleepers_{0};  // threads asleep on any slot (rarely written)
+  static_assert(sizeof(std::atomic<std::uint32_t>) == sizeof(std::uint32_t) &&
+                    std::atomic<std::uint32_t>::is_always_lock_free,
+                "the futex needs a plain 32-bit word");
 };
 
 // Arrays that two threads write side by side start on a cache line (64 B),
@@ -205,7 +215,7 @@ class ReferenceBackend final : public Backend {
           const bool moved = first_half(lo, hi, step_ + s, s > 0, in, out) > rebuild_trigger();
           const std::uint64_t c0e = __rdtsc();
           busy.first_half += c0e - c0;
-          if (barrier.wait(moved)) {  // some thread's discs moved far enough for a rebuild
+          if (barrier.wait(int(t), moved)) {  // some thread's discs moved far enough for a rebuild
             if (t == 0) {
               const std::uint64_t r0 = __rdtsc();
               rebalance();
@@ -213,7 +223,7 @@ class ReferenceBackend final : public Backend {
               last_rebuild_ticks_ = __rdtsc() - r0;
               rebuild_ticks_ += last_rebuild_ticks_;
             }
-            barrier.wait();
+            barrier.wait(int(t));
             busy.wait -= last_rebuild_ticks_;  // every thread spent it on the rebuild, not at the barrier
             lo = split_[t];
             hi = split_[t + 1];
