@@ -234,7 +234,11 @@ int bench_command(const BenchOptions& o) {
     double all = 0;
     for (const auto& p : phases) all += p.ticks_per_step;
     std::printf("profile, threads %d (first round; time-stamp counter ticks per step, per thread):", t);
-    for (const auto& p : phases) std::printf("  %s %.0f (%.0f%%)", p.phase.c_str(), p.ticks_per_step, 100.0 * p.ticks_per_step / all);
+    for (const auto& p : phases) {
+      std::printf("  %s %.0f (%.0f%%", p.phase.c_str(), p.ticks_per_step, 100.0 * p.ticks_per_step / all);
+      if (p.p99 > 0) std::printf("; a step's: median %.0f, 90%% %.0f, 99%% %.0f", p.median, p.p90, p.p99);
+      std::printf(")");
+    }
     std::printf("\n");
   }
   if (cores.size() >= 2) {

@@ -119,6 +119,10 @@ class Backend {
   struct PhaseTime {
     std::string phase;
     double ticks_per_step = 0;  // (1)
+    // Quantiles of one step's time in the phase, where the backend records
+    // them (ticks, within 12.5%; all 0 if not): a mean made of rare long
+    // steps has a small median.
+    double median = 0, p90 = 0, p99 = 0;
   };
   virtual std::vector<PhaseTime> profile() const { return {}; }
 

@@ -14,6 +14,7 @@
 // a free disc at any dt.
 #include "backend.hpp"
 #include "neighbor_list.hpp"
+#include "tick_histogram.hpp"
 
 #include <omp.h>
 
@@ -215,7 +216,8 @@ class ReferenceBackend final : public Backend {
           const bool moved = first_half(lo, hi, step_ + s, s > 0, in, out) > rebuild_trigger();
           const std::uint64_t c0e = __rdtsc();
           busy.first_half += c0e - c0;
-          if (barrier.wait(int(t), moved)) {  // some thread's discs moved far enough for a rebuild
+          const bool rebuilt = barrier.wait(int(t), moved);
+          if (rebuilt) {  // some thread's discs moved far enough for a rebuild
             if (t == 0) {
               const std::uint64_t r0 = __rdtsc();
               rebalance();
@@ -230,6 +232,8 @@ class ReferenceBackend final : public Backend {
           }
           const std::uint64_t c1 = __rdtsc();
           busy.wait += c1 - c0e;
+          const std::int64_t waited = std::int64_t(c1 - c0e) - std::int64_t(rebuilt ? last_rebuild_ticks_ : 0);
+          busy.wait_steps.add(std::uint64_t(std::max<std::int64_t>(0, waited)));  // 0: the cores' counters disagree
           forces(lo, hi, out);
           busy.forces += __rdtsc() - c1;
           ++busy.steps;
@@ -249,14 +253,17 @@ class ReferenceBackend final : public Backend {
   std::vector<PhaseTime> profile() const override {
     if (profiled_steps_ == 0) return {};
     double fh = 0, f = 0, w = 0;
+    TickHistogram waits;
     for (const Busy& b : busy_) {
       fh += double(b.first_half);
       f += double(b.forces);
       w += double(std::int64_t(b.wait));
+      waits.merge(b.wait_steps);
     }
     const double per = 1.0 / (double(profiled_steps_) * double(threads_));
     std::vector<PhaseTime> p = {{"kick, drift, drag and noise", fh * per}, {"contact forces", f * per}};
-    if (threads_ > 1) p.push_back({"waiting at the step barrier", w * per});
+    if (threads_ > 1)
+      p.push_back({"waiting at the step barrier", w * per, waits.quantile(0.5), waits.quantile(0.9), waits.quantile(0.99)});
     // One thread rebuilds while the others wait: the phases add up to a step.
     p.push_back({"neighbour-list rebuilds (one thread)", double(rebuild_ticks_) / double(profiled_steps_)});
     return p;
@@ -609,6 +616,7 @@ class ReferenceBackend final : public Backend {
     // Time stamp counter ticks since the backend was made (profile() reads them):
     std::uint64_t first_half = 0, forces = 0;
     std::uint64_t wait = 0;          // modulo 2^64: rebuilds are subtracted from it
+    TickHistogram wait_steps;        // each step's wait (rebuild excluded)
     std::uint64_t working() const { return first_half + forces; }
     // For rebalance(): ticks working at the last split, and steps since it.
     std::uint64_t working_at_split = 0, steps = 0;

@@ -1,5 +1,6 @@
 // The same scenario and seed give the same bits on 1, 2 and 3 threads (993
 // discs: two threads own about 497 and 496 of them).
+#include "tick_histogram.hpp"
 #include "helpers.hpp"
 #include "initial_state.hpp"
 #include "parallel.hpp"
@@ -56,6 +57,13 @@ TEST(Determinism, ReferenceProfileNamesEachPhaseOfAStep) {
     std::vector<std::string> names;
     for (const auto& ph : p) {
       names.push_back(ph.phase);
+      if (ph.phase == "waiting at the step barrier") {  // the one phase with a per-step distribution
+        EXPECT_GT(ph.p99, 0.0);
+        EXPECT_LE(ph.median, ph.p90);
+        EXPECT_LE(ph.p90, ph.p99);
+      } else {
+        EXPECT_EQ(ph.p99, 0.0) << ph.phase;
+      }
       if (ph.phase != "waiting at the step barrier") {
         EXPECT_GT(ph.ticks_per_step, 0.0) << ph.phase;
       }
@@ -163,6 +171,32 @@ TEST(ParallelFor, RunsEveryJobOnceAndRethrowsAfterTheRest) {
                  std::runtime_error);
     EXPECT_EQ(std::count(after.begin(), after.end(), 1), 10) << workers;
   }
+}
+
+// The per-step histogram behind the profile's quantiles: each quantile
+// within 12.5% (half its quarter-octave bin), and a few long steps move the
+// 99% quantile but not the median.
+TEST(Determinism, TickHistogramQuantilesAreWithinTheirBin) {
+  TickHistogram h;
+  EXPECT_EQ(h.quantile(0.5), 0.0) << "empty";
+  for (std::uint64_t v = 1; v <= 10000; ++v) h.add(v);
+  EXPECT_EQ(h.total(), 10000u);
+  for (double q : {0.1, 0.5, 0.9, 0.99}) EXPECT_NEAR(h.quantile(q), q * 10000, 0.125 * q * 10000) << q;
+
+  TickHistogram tail;
+  for (int k = 0; k < 985; ++k) tail.add(700);
+  for (int k = 0; k < 15; ++k) tail.add(30000);
+  EXPECT_NEAR(tail.quantile(0.5), 700, 0.125 * 700);
+  EXPECT_NEAR(tail.quantile(0.99), 30000, 0.125 * 30000);
+  TickHistogram both = h;
+  both.merge(tail);
+  EXPECT_EQ(both.total(), 11000u);
+
+  TickHistogram small;  // 0 to 3 have bins of their own; the largest counts do not overflow a bin
+  for (std::uint64_t v : {0u, 1u, 2u, 3u, 3u}) small.add(v);
+  small.add(~std::uint64_t(0));
+  EXPECT_EQ(small.quantile(0.5), 2.5);
+  EXPECT_GT(small.quantile(0.99), 1e18);
 }
 
 }  // namespace
