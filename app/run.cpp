@@ -84,7 +84,6 @@ std::vector<std::pair<std::string, std::string>> library_versions() {
       {"nlohmann_json", v3(NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR,
                            NLOHMANN_JSON_VERSION_PATCH)},
       {"random123", "Philox4x32-10 (librandom123-dev)"},
-      {"openmp", std::to_string(_OPENMP)},
       {"compiler", __VERSION__},
   };
 }

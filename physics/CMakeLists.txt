@@ -7,4 +7,4 @@ add_library(trayseg_physics STATIC
   reference_backend.cpp
 )
 target_include_directories(trayseg_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
-target_link_libraries(trayseg_physics PUBLIC OpenMP::OpenMP_CXX box2d::box2d)
+target_link_libraries(trayseg_physics PUBLIC Threads::Threads box2d::box2d)

@@ -16,13 +16,13 @@
 #include "neighbor_list.hpp"
 #include "tick_histogram.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <numeric>
 #include <atomic>
 #include <cmath>
 #include <stdexcept>
+#include <functional>
+#include <memory>
 #include <thread>
 
 #include <immintrin.h>
@@ -34,6 +34,7 @@
 
 namespace trayseg {
 namespace {
+
 
 // A barrier in which each thread announces its arrival in a cache line of
 // its own and reads the others' lines: on the critical path one line goes
@@ -94,6 +95,46 @@ class SpinBarrier {
   static_assert(sizeof(std::atomic<std::uint32_t>) == sizeof(std::uint32_t) &&
                     std::atomic<std::uint32_t>::is_always_lock_free,
                 "the futex needs a plain 32-bit word");
+};
+
+// The backend's worker threads: made once, at the first advance() that
+// needs them, and asleep on the gate's futex between advances. run(job)
+// calls job(t) on threads t = 0 .. n-1, the caller being thread 0, and
+// returns when all of them are done. (Plain threads rather than OpenMP, so
+// that ThreadSanitizer sees every edge between them.) job must not throw.
+class WorkerPool {
+ public:
+  explicit WorkerPool(int n) : gate_(n) {
+    for (int t = 1; t < n; ++t)
+      threads_.emplace_back([this, t] {
+        for (;;) {
+          gate_.wait(t);
+          if (stop_) return;
+          (*job_)(t);
+          gate_.wait(t);
+        }
+      });
+  }
+  ~WorkerPool() {
+    stop_ = true;
+    gate_.wait(0);
+    for (auto& th : threads_) th.join();
+  }
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+  void run(const std::function<void(int)>& job) {
+    job_ = &job;
+    gate_.wait(0);  // the workers read job_ after this
+    job(0);
+    gate_.wait(0);
+    job_ = nullptr;
+  }
+
+ private:
+  SpinBarrier gate_;
+  const std::function<void(int)>* job_ = nullptr;  // written by thread 0 between gates only
+  bool stop_ = false;
+  std::vector<std::thread> threads_;
 };
 
 // Arrays that two threads write side by side start on a cache line (64 B),
@@ -201,13 +242,12 @@ class ReferenceBackend final : public Backend {
       }
       final_kick(0, n, in);
     } else {
-      // One parallel region for the whole block; each thread owns a range
-      // of discs, which changes only at a neighbour-list rebuild.
+      // The workers run the whole block; each thread owns a range of
+      // discs, which changes only at a neighbour-list rebuild.
       SpinBarrier barrier(nthreads);
-      omp_set_dynamic(0);
-#pragma omp parallel num_threads(nthreads)
-      {
-        const std::size_t t = std::size_t(omp_get_thread_num());
+      if (!pool_) pool_ = std::make_unique<WorkerPool>(nthreads);
+      pool_->run([&](int thread) {
+        const std::size_t t = std::size_t(thread);
         std::size_t lo = split_[t], hi = split_[t + 1];
         View in = a, out = b;
         Busy& busy = busy_[t];
@@ -239,9 +279,9 @@ class ReferenceBackend final : public Backend {
           ++busy.steps;
           std::swap(in, out);
         }
-#pragma omp barrier
+        barrier.wait(int(t));  // the others' last forces read this thread's velocities
         final_kick(lo, hi, in);
-      }
+      });
     }
     if (nsteps % 2 == 1) {  // the state is in the second buffer: make it the first
       std::swap(x_, xn_); std::swap(y_, yn_); std::swap(vx_, vxn_); std::swap(vy_, vyn_);
@@ -625,6 +665,7 @@ class ReferenceBackend final : public Backend {
   std::uint64_t step_ = 0, diag_step_ = 0;
   std::uint64_t profiled_steps_ = 0, rebuild_ticks_ = 0;  // for profile() (steps, ticks)
   std::uint64_t last_rebuild_ticks_ = 0;                  // written by thread 0 before the barrier after it
+  std::unique_ptr<WorkerPool> pool_;  // threads_ - 1 workers, made at the first threaded advance()
 };
 
 }  // namespace
