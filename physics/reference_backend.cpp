@@ -101,7 +101,9 @@ class SpinBarrier {
 // needs them, and asleep on the gate's futex between advances. run(job)
 // calls job(t) on threads t = 0 .. n-1, the caller being thread 0, and
 // returns when all of them are done. (Plain threads rather than OpenMP, so
-// that ThreadSanitizer sees every edge between them.) job must not throw.
+// that ThreadSanitizer sees every edge between them.) A throw from job ends
+// the program (std::terminate, as from an OpenMP region): the other threads
+// would wait at the step barrier for it forever.
 class WorkerPool {
  public:
   explicit WorkerPool(int n) : gate_(n) {
@@ -110,7 +112,7 @@ class WorkerPool {
         for (;;) {
           gate_.wait(t);
           if (stop_) return;
-          (*job_)(t);
+          call(*job_, t);
           gate_.wait(t);
         }
       });
@@ -125,12 +127,13 @@ class WorkerPool {
   void run(const std::function<void(int)>& job) {
     job_ = &job;
     gate_.wait(0);  // the workers read job_ after this
-    job(0);
+    call(job, 0);
     gate_.wait(0);
     job_ = nullptr;
   }
 
  private:
+  static void call(const std::function<void(int)>& job, int t) noexcept { job(t); }
   SpinBarrier gate_;
   const std::function<void(int)>* job_ = nullptr;  // written by thread 0 between gates only
   bool stop_ = false;
