@@ -35,7 +35,6 @@
 namespace trayseg {
 namespace {
 
-
 // A barrier in which each thread announces its arrival in a cache line of
 // its own and reads the others' lines: on the critical path one line goes
 // from the last arriver's core to each waiter's, and no line is written by
