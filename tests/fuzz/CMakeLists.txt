@@ -22,7 +22,7 @@ target_compile_options(trayseg_fuzz_lib PUBLIC ${fuzz_flags})
 target_compile_definitions(trayseg_fuzz_lib PRIVATE TRAYSEG_VERSION="${PROJECT_VERSION}")
 target_include_directories(trayseg_fuzz_lib PUBLIC
   ${PROJECT_SOURCE_DIR}/app ${PROJECT_SOURCE_DIR}/physics ${RANDOM123_INCLUDE_DIR})
-target_link_libraries(trayseg_fuzz_lib PUBLIC tomlplusplus::tomlplusplus box2d::box2d OpenMP::OpenMP_CXX)
+target_link_libraries(trayseg_fuzz_lib PUBLIC tomlplusplus::tomlplusplus box2d::box2d Threads::Threads)
 target_link_options(trayseg_fuzz_lib PUBLIC -fsanitize=address,undefined)
 
 foreach(t scenario dump checkpoint)
