@@ -268,14 +268,16 @@ class ReferenceBackend final : public Backend {
               rebuild_ticks_ += last_rebuild_ticks_;
             }
             barrier.wait(int(t));
-            busy.wait -= last_rebuild_ticks_;  // every thread spent it on the rebuild, not at the barrier
             lo = split_[t];
             hi = split_[t + 1];
           }
           const std::uint64_t c1 = __rdtsc();
-          busy.wait += c1 - c0e;
+          // Every thread spent the rebuild on it, not at the barrier; below 0
+          // only if the cores' counters disagree.
           const std::int64_t waited = std::int64_t(c1 - c0e) - std::int64_t(rebuilt ? last_rebuild_ticks_ : 0);
-          busy.wait_steps.add(std::uint64_t(std::max<std::int64_t>(0, waited)));  // 0: the cores' counters disagree
+          const std::uint64_t wait = std::uint64_t(std::max<std::int64_t>(0, waited));
+          busy.wait += wait;
+          busy.wait_steps.add(wait);
           forces(lo, hi, out);
           busy.forces += __rdtsc() - c1;
           ++busy.steps;
@@ -299,7 +301,7 @@ class ReferenceBackend final : public Backend {
     for (const Busy& b : busy_) {
       fh += double(b.first_half);
       f += double(b.forces);
-      w += double(std::int64_t(b.wait));
+      w += double(b.wait);
       waits.merge(b.wait_steps);
     }
     const double per = 1.0 / (double(profiled_steps_) * double(threads_));
@@ -654,11 +656,11 @@ class ReferenceBackend final : public Backend {
   static constexpr double kDiscWork = 4.0;  // cost of a disc's own update, in neighbour entries (1)
   std::vector<double> share_;        // fraction of the work each thread gets (1)
   std::vector<double> range_work_;   // work of each thread's range per step (neighbour entries)
-  struct alignas(64) Busy {          // one cache line per thread
+  struct alignas(64) Busy {          // cache lines of each thread's own
     // Time stamp counter ticks since the backend was made (profile() reads them):
     std::uint64_t first_half = 0, forces = 0;
-    std::uint64_t wait = 0;          // modulo 2^64: rebuilds are subtracted from it
-    TickHistogram wait_steps;        // each step's wait (rebuild excluded)
+    std::uint64_t wait = 0;          // at the step barrier, rebuilds excluded
+    TickHistogram wait_steps;        // the same, step by step
     std::uint64_t working() const { return first_half + forces; }
     // For rebalance(): ticks working at the last split, and steps since it.
     std::uint64_t working_at_split = 0, steps = 0;

@@ -62,10 +62,8 @@ TEST(Determinism, ReferenceProfileNamesEachPhaseOfAStep) {
         EXPECT_LE(ph.median, ph.p90);
         EXPECT_LE(ph.p90, ph.p99);
       } else {
-        EXPECT_EQ(ph.p99, 0.0) << ph.phase;
-      }
-      if (ph.phase != "waiting at the step barrier") {
         EXPECT_GT(ph.ticks_per_step, 0.0) << ph.phase;
+        EXPECT_EQ(ph.p99, 0.0) << ph.phase;
       }
       EXPECT_GE(ph.ticks_per_step, 0.0) << ph.phase;
     }
