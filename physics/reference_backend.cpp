@@ -49,10 +49,22 @@ namespace {
 // them. A thread's word holds its arrival count (epoch), the flag it
 // raised and the one of its previous arrival: a faster thread may already
 // have arrived at the next barrier when a slower one reads its word.
+//
+// The barrier can be split: arrive() announces, depart() waits for the
+// others, and between the two a thread may do work that needs nothing the
+// others write before they arrive (a split-phase barrier). A thread is at
+// most one barrier ahead of another: it arrives at the next barrier only
+// after departing from this one.
 class SpinBarrier {
  public:
+  struct Arrival {
+    std::uint32_t epoch;
+    bool flag;
+  };
   explicit SpinBarrier(int n) : slots_(std::size_t(n)) {}
-  bool wait(int t, bool flag = false) {
+  bool wait(int t, bool flag = false) { return depart(t, arrive(t, flag)); }
+
+  Arrival arrive(int t, bool flag) {
     std::atomic<std::uint32_t>& mine = slots_[std::size_t(t)].word;
     const std::uint32_t old = mine.load(std::memory_order_relaxed);
     const std::uint32_t e = ((old >> 2) + 1) & kEpochMask;
@@ -61,7 +73,13 @@ class SpinBarrier {
     mine.store((e << 2) | ((old & 1) << 1) | (flag ? 1 : 0), std::memory_order_seq_cst);
     if (sleepers_.load(std::memory_order_seq_cst) > 0)
       syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&mine), FUTEX_WAKE_PRIVATE, INT_MAX, nullptr, nullptr, 0);
-    bool any = flag;
+    return {e, flag};
+  }
+
+  // Returns once every other thread has arrived; true if any flag was raised.
+  bool depart(int t, Arrival a) {
+    const std::uint32_t e = a.epoch;
+    bool any = a.flag;
     for (std::size_t u = 0; u < slots_.size(); ++u) {
       if (u == std::size_t(t)) continue;
       std::atomic<std::uint32_t>& theirs = slots_[u].word;
@@ -236,7 +254,8 @@ class ReferenceBackend final : public Backend {
         const std::uint64_t c1 = __rdtsc();
         if (d2 > rebuild_trigger()) rebuild(out);
         const std::uint64_t c2 = __rdtsc();
-        forces(0, n, out);
+        forces(0, n, out, busy.impulses);
+        add_impulses(busy.impulses);
         busy.first_half += c1 - c0;
         rebuild_ticks_ += c2 - c1;
         busy.forces += __rdtsc() - c2;
@@ -245,7 +264,13 @@ class ReferenceBackend final : public Backend {
       final_kick(0, n, in);
     } else {
       // The workers run the whole block; each thread owns a range of
-      // discs, which changes only at a neighbour-list rebuild.
+      // discs, which changes only at a neighbour-list rebuild. A step:
+      // the first half of its discs; arrive at the barrier; the forces on
+      // its inner discs (their neighbours are all its own, see build_list);
+      // depart, i.e. wait for the others' first halves; the forces on its
+      // outer discs. Time one thread is late is thus absorbed by the
+      // others' inner forces. If the barrier calls for a rebuild, the
+      // inner forces computed before it are computed again after it.
       SpinBarrier barrier(nthreads);
       if (!pool_) pool_ = std::make_unique<WorkerPool>(nthreads);
       pool_->run([&](int thread) {
@@ -256,10 +281,16 @@ class ReferenceBackend final : public Backend {
         for (std::uint64_t s = 0; s < nsteps; ++s) {
           const std::uint64_t c0 = __rdtsc();
           const bool moved = first_half(lo, hi, step_ + s, s > 0, in, out) > rebuild_trigger();
+          const SpinBarrier::Arrival arrival = barrier.arrive(int(t), moved);
           const std::uint64_t c0e = __rdtsc();
           busy.first_half += c0e - c0;
-          const bool rebuilt = barrier.wait(int(t), moved);
+          if (!moved) forces(inner_[t].lo, inner_[t].hi, out, busy.impulses);
+          const std::uint64_t c0f = __rdtsc();
+          busy.forces += c0f - c0e;
+          const bool rebuilt = barrier.depart(int(t), arrival);
           if (rebuilt) {  // some thread's discs moved far enough for a rebuild
+            busy.impulses.clear();  // of the inner forces, which are computed again below
+            barrier.wait(int(t));   // every thread is done with the old list
             if (t == 0) {
               const std::uint64_t r0 = __rdtsc();
               rebalance();
@@ -274,11 +305,17 @@ class ReferenceBackend final : public Backend {
           const std::uint64_t c1 = __rdtsc();
           // Every thread spent the rebuild on it, not at the barrier; below 0
           // only if the cores' counters disagree.
-          const std::int64_t waited = std::int64_t(c1 - c0e) - std::int64_t(rebuilt ? last_rebuild_ticks_ : 0);
+          const std::int64_t waited = std::int64_t(c1 - c0f) - std::int64_t(rebuilt ? last_rebuild_ticks_ : 0);
           const std::uint64_t wait = std::uint64_t(std::max<std::int64_t>(0, waited));
           busy.wait += wait;
           busy.wait_steps.add(wait);
-          forces(lo, hi, out);
+          if (rebuilt) {
+            forces(lo, hi, out, busy.impulses);
+          } else {
+            forces(lo, inner_[t].lo, out, busy.impulses);
+            forces(inner_[t].hi, hi, out, busy.impulses);
+          }
+          add_impulses(busy.impulses);
           busy.forces += __rdtsc() - c1;
           ++busy.steps;
           std::swap(in, out);
@@ -439,8 +476,30 @@ class ReferenceBackend final : public Backend {
     return dmax;
   }
 
-  void forces(std::size_t lo, std::size_t hi, View s) {
-    for (std::size_t i = lo; i < hi; ++i) force_on(i, m_.dt, s);
+  // Wall and fixed-disc forces of one step (dyn), kept until the step's
+  // forces are final and then added to the impulses as f dt: forces that
+  // are computed again after a rebuild must not count twice.
+  struct Impulse {
+    enum Kind : std::uint32_t { Bottom, Top, Fixed } kind;
+    std::uint32_t disc;
+    double fx, fy;  // Bottom, Top: fx is the wall's force on the disc along its normal
+  };
+  void forces(std::size_t lo, std::size_t hi, View s, std::vector<Impulse>& out) {
+    for (std::size_t i = lo; i < hi; ++i) force_on(i, s, out);
+  }
+  void add_impulses(std::vector<Impulse>& list) {
+    const double dt = m_.dt;
+    for (const Impulse& p : list) {
+      switch (p.kind) {
+        case Impulse::Bottom: wall_bottom_[p.disc] += p.fx * dt; break;
+        case Impulse::Top: wall_top_[p.disc] += p.fx * dt; break;
+        case Impulse::Fixed:
+          fixed_ix_[p.disc] += p.fx * dt;
+          fixed_iy_[p.disc] += p.fy * dt;
+          break;
+      }
+    }
+    list.clear();
   }
 
   // The last B of a block, so that read_state sees full-step velocities.
@@ -541,6 +600,27 @@ class ReferenceBackend final : public Backend {
     for (int t = 0; t < threads_; ++t)
       for (std::size_t i = split_[t]; i < split_[t + 1]; ++i)
         range_work_[t] += double(nl_.end(i) - nl_.begin(i)) + kDiscWork;
+    // Each thread's inner discs: a run of its range in which every disc's
+    // neighbours are the thread's own. The range is a band of columns
+    // (sort_spatially), so the discs with neighbours in another range sit
+    // at its two ends: the run spans from after the last such disc of the
+    // range's first half to before the first one of its second half.
+    inner_.assign(std::size_t(threads_), {});
+    for (int t = 0; t < threads_; ++t) {
+      const std::size_t lo = split_[t], hi = split_[t + 1], mid = lo + (hi - lo) / 2;
+      auto outer = [&](std::size_t i) {
+        for (const std::uint32_t* p = nl_.begin(i); p != nl_.end(i); ++p)
+          if (*p < lo || *p >= hi) return true;
+        return false;
+      };
+      Range& r = inner_[std::size_t(t)];
+      r.lo = lo;
+      for (std::size_t i = lo; i < mid; ++i)
+        if (outer(i)) r.lo = i + 1;
+      r.hi = hi;
+      for (std::size_t i = hi; i > mid; --i)
+        if (outer(i - 1)) r.hi = i - 1;
+    }
   }
 
   // Dynamic load balance, in the manner of LAMMPS's `fix balance ... weight
@@ -571,12 +651,13 @@ class ReferenceBackend final : public Backend {
   }
 
   void compute_forces_serial() {
-    for (std::size_t i = 0; i < x_.size(); ++i) force_on(i, 0.0, current());
+    std::vector<Impulse> none;  // no step has applied these forces yet
+    for (std::size_t i = 0; i < x_.size(); ++i) force_on(i, current(), none);
   }
 
-  // Force on disc i from its neighbours and the walls, in state s;
-  // accumulates the wall and fixed-disc impulses over dt (s).
-  void force_on(std::size_t i, double dt, View s) {
+  // Force on disc i from its neighbours and the walls, in state s; the wall
+  // and fixed-disc forces also go to `impulses`.
+  void force_on(std::size_t i, View s, std::vector<Impulse>& impulses) {
     const double* x_ = s.x;
     const double* y_ = s.y;
     const double* vx_ = s.vx;
@@ -606,19 +687,16 @@ class ReferenceBackend final : public Backend {
     if (yi < ri) {  // wall y = 0, normal +y
       const double f = normal_force(kn, wall_gm_[si], ri - yi, vyi);
       fy += f;
-      wall_bottom_[i] += f * dt;
+      impulses.push_back({Impulse::Bottom, std::uint32_t(i), f, 0.0});
     }
     if (yi > m_.Ly - ri) {  // wall y = Ly, normal -y
       const double f = normal_force(kn, wall_gm_[si], yi + ri - m_.Ly, -vyi);
       fy -= f;
-      wall_top_[i] += f * dt;
+      impulses.push_back({Impulse::Top, std::uint32_t(i), f, 0.0});
     }
     fx_[i] = fx;
     fy_[i] = fy;
-    if (fixed_[i]) {
-      fixed_ix_[i] += fx * dt;
-      fixed_iy_[i] += fy * dt;
-    }
+    if (fixed_[i]) impulses.push_back({Impulse::Fixed, std::uint32_t(i), fx, fy});
   }
 
   double max_overlap() const {
@@ -653,6 +731,10 @@ class ReferenceBackend final : public Backend {
   NeighborList nl_;
   int threads_ = 1;                  // worker threads actually used
   std::vector<std::size_t> split_;   // thread t owns discs [split_[t], split_[t+1])
+  struct Range {
+    std::size_t lo = 0, hi = 0;
+  };
+  std::vector<Range> inner_;         // thread t's inner discs [lo, hi): no neighbour of another thread's
   static constexpr double kDiscWork = 4.0;  // cost of a disc's own update, in neighbour entries (1)
   std::vector<double> share_;        // fraction of the work each thread gets (1)
   std::vector<double> range_work_;   // work of each thread's range per step (neighbour entries)
@@ -664,6 +746,7 @@ class ReferenceBackend final : public Backend {
     std::uint64_t working() const { return first_half + forces; }
     // For rebalance(): ticks working at the last split, and steps since it.
     std::uint64_t working_at_split = 0, steps = 0;
+    std::vector<Impulse> impulses;   // of this step's forces so far
   };
   std::vector<Busy> busy_;
   std::uint64_t step_ = 0, diag_step_ = 0;
