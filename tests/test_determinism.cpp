@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <regex>
 #include <stdexcept>
 #include <thread>
@@ -42,6 +43,38 @@ TEST(Determinism, ThreadCountDoesNotChangeBits) {
     EXPECT_EQ(top[0], top[k]) << "threads " << k + 1;
   }
   EXPECT_GT(bottom[0], 0.0);  // discs did press on the wall: the sums compared are not all zero
+}
+
+// Discs held in place (the depletion scene's pair) on several threads: the
+// force on each held disc, averaged over the run, has the same bits too.
+// Each thread keeps a step's wall and held-disc forces apart until the
+// step's forces are final (the inner forces are computed again after a
+// rebuild), so this also checks that none counts twice.
+TEST(Determinism, HeldDiscForcesDoNotDependOnThreadCount) {
+  const Scenario s = load_scenario(std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml", {});
+  const DiscState init = build_initial_state(s);
+  std::vector<std::vector<double>> fx, fy;
+  std::vector<std::uint64_t> hashes;
+  for (int threads : {1, 2, 3}) {
+    auto b = make_backend(s, init, threads);
+    for (std::size_t disc : {0u, 100u, 500u, 900u}) b->set_fixed(disc, true);
+    b->advance(4000);
+    DiscState end;
+    b->read_state(end);
+    hashes.push_back(state_hash(end));
+    const Diagnostics d = b->take_diagnostics();
+    ASSERT_EQ(d.fixed_index.size(), 4u);
+    fx.push_back(d.fixed_force_x);
+    fy.push_back(d.fixed_force_y);
+  }
+  for (std::size_t k = 1; k < hashes.size(); ++k) {
+    EXPECT_EQ(hashes[0], hashes[k]) << "threads " << k + 1;
+    EXPECT_EQ(fx[0], fx[k]) << "threads " << k + 1;
+    EXPECT_EQ(fy[0], fy[k]) << "threads " << k + 1;
+  }
+  double most = 0;  // the held discs were pushed: the forces compared are not all zero
+  for (std::size_t i = 0; i < fx[0].size(); ++i) most = std::max({most, std::abs(fx[0][i]), std::abs(fy[0][i])});
+  EXPECT_GT(most, 0.0);
 }
 
 // The reference times its phases for `trayseg bench`: every phase of a
