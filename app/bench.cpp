@@ -9,6 +9,7 @@
 #include <sched.h>
 
 #include <algorithm>
+#include <string>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -173,12 +174,16 @@ int bench_command(const BenchOptions& o) {
   const int tmax = *std::max_element(o.threads.begin(), o.threads.end());
   const std::vector<int> cores = o.per_core && tmax > 1 ? allowed_cores() : std::vector<int>{};
   std::map<int, double> best, core_best, copies_best;
+  // Round by round (a round takes seconds; the machine's speed changes from
+  // minute to minute, so ratios within a round are steadier than ratios of bests).
+  std::map<int, std::vector<double>> round_rate, round_copies;
   std::map<int, std::uint64_t> hash;
   for (int r = 0; r < o.rounds; ++r) {
     for (int t : o.threads) {
       double rate;
       const double w = measure(t, rate, hash[t]);
       best[t] = std::max(best[t], rate);
+      round_rate[t].push_back(rate);
       std::printf("  round %d  threads %d  %.3g particle-steps/s  %.2f s wall per simulated s  hash %016llx\n",
                   r + 1, t, rate, w / (double(steps) * s.backend_dt()),
                   static_cast<unsigned long long>(hash[t]));
@@ -201,6 +206,7 @@ int bench_command(const BenchOptions& o) {
         });
       });
       copies_best[t] = std::max(copies_best[t], rate);
+      round_copies[t].push_back(rate);
       std::printf("  round %d  %d independent single-thread copies at once, one per core  %.3g particle-steps/s in all\n",
                   r + 1, t, rate);
     }
@@ -228,6 +234,29 @@ int bench_command(const BenchOptions& o) {
                   "do x%.2f, the most this machine allows; %.0f%% of that reached\n",
                   t, best[t] / one, one, t, copies_best[t] / one, 100.0 * best[t] / copies_best[t]);
     }
+  }
+  // Each round's ratios, and their median.
+  auto print_rounds = [](const char* what, const std::vector<double>& a, const std::vector<double>& b, bool percent) {
+    if (a.size() != b.size() || a.empty()) return;
+    std::vector<double> r;
+    std::printf("%s:", what);
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      r.push_back(a[k] / b[k]);
+      percent ? std::printf(" %.0f%%", 100.0 * r.back()) : std::printf(" x%.2f", r.back());
+    }
+    std::sort(r.begin(), r.end());
+    const std::size_t h = r.size() / 2;
+    const double median = r.size() % 2 ? r[h] : 0.5 * (r[h - 1] + r[h]);
+    percent ? std::printf("  (median %.0f%%)\n", 100.0 * median) : std::printf("  (median x%.2f)\n", median);
+  };
+  for (int t : o.threads) {
+    if (t == t1) continue;
+    const std::string name = "threads " + std::to_string(t);
+    print_rounds((name + " against threads " + std::to_string(t1) + " of the same round").c_str(),
+                 round_rate[t], round_rate[t1], false);
+    if (round_copies.count(t))
+      print_rounds((name + " against " + std::to_string(t) + " copies at once of the same round").c_str(),
+                   round_rate[t], round_copies[t], true);
   }
   for (const auto& [t, phases] : profile) {
     if (phases.empty()) continue;

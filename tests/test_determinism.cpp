@@ -179,6 +179,12 @@ TEST(BenchCommand, ComparesThreadsWithIndependentCopies) {
   std::smatch m;
   ASSERT_TRUE(std::regex_search(log, m, ceiling)) << log;
   EXPECT_GT(std::stod(m[1]), 0.5) << log;  // two cores together do more than half of one
+  // The same comparisons round by round, with their median.
+  const std::regex rounds(R"(threads 2 against 2 copies at once of the same round: ([0-9]+)%  \(median ([0-9]+)%\))");
+  ASSERT_TRUE(std::regex_search(log, m, rounds)) << log;
+  EXPECT_EQ(m[1], m[2]) << log;  // one round: its ratio is the median
+  EXPECT_GT(std::stod(m[1]), 0.0) << log;
+  EXPECT_NE(log.find("threads 2 against threads 1 of the same round: x"), std::string::npos) << log;
 }
 
 // The job pool of the reports: every job runs once whatever the number of
