@@ -1,5 +1,7 @@
 #include "bench.hpp"
 
+#include "analysis.hpp"
+
 #include "initial_state.hpp"
 #include "observables.hpp"
 #include "run.hpp"
@@ -9,7 +11,6 @@
 #include <sched.h>
 
 #include <algorithm>
-#include <string>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <string>
 #include <thread>
 
 namespace trayseg {
@@ -236,27 +238,30 @@ int bench_command(const BenchOptions& o) {
     }
   }
   // Each round's ratios, and their median.
-  auto print_rounds = [](const char* what, const std::vector<double>& a, const std::vector<double>& b, bool percent) {
+  auto print_rounds = [](const std::string& what, const std::vector<double>& a, const std::vector<double>& b,
+                         bool percent) {
     if (a.size() != b.size() || a.empty()) return;
+    auto text = [percent](double r) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, percent ? "%.0f%%" : "x%.2f", percent ? 100.0 * r : r);
+      return std::string(buf);
+    };
     std::vector<double> r;
-    std::printf("%s:", what);
+    std::printf("%s:", what.c_str());
     for (std::size_t k = 0; k < a.size(); ++k) {
       r.push_back(a[k] / b[k]);
-      percent ? std::printf(" %.0f%%", 100.0 * r.back()) : std::printf(" x%.2f", r.back());
+      std::printf(" %s", text(r.back()).c_str());
     }
-    std::sort(r.begin(), r.end());
-    const std::size_t h = r.size() / 2;
-    const double median = r.size() % 2 ? r[h] : 0.5 * (r[h - 1] + r[h]);
-    percent ? std::printf("  (median %.0f%%)\n", 100.0 * median) : std::printf("  (median x%.2f)\n", median);
+    std::printf("  (median %s)\n", text(median(r)).c_str());
   };
   for (int t : o.threads) {
     if (t == t1) continue;
     const std::string name = "threads " + std::to_string(t);
-    print_rounds((name + " against threads " + std::to_string(t1) + " of the same round").c_str(),
-                 round_rate[t], round_rate[t1], false);
+    print_rounds(name + " against threads " + std::to_string(t1) + " of the same round", round_rate[t],
+                 round_rate[t1], false);
     if (round_copies.count(t))
-      print_rounds((name + " against " + std::to_string(t) + " copies at once of the same round").c_str(),
-                   round_rate[t], round_copies[t], true);
+      print_rounds(name + " against " + std::to_string(t) + " copies at once of the same round", round_rate[t],
+                   round_copies[t], true);
   }
   for (const auto& [t, phases] : profile) {
     if (phases.empty()) continue;

@@ -763,6 +763,13 @@ GrowthFit fit_growth_rate(const std::vector<double>& t, const std::vector<double
   return g;
 }
 
+double median(std::vector<double> v) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  std::sort(v.begin(), v.end());
+  const std::size_t h = v.size() / 2;
+  return v.size() % 2 ? v[h] : 0.5 * (v[h - 1] + v[h]);
+}
+
 GrowthFit fastest_growing_mode(const std::vector<double>& t,
                                const std::vector<std::vector<double>>& spectra, double t0,
                                double t1) {
@@ -782,14 +789,12 @@ GrowthFit fastest_growing_mode(const std::vector<double>& t,
   for (double v : end)
     if (std::isfinite(v)) sorted.push_back(v);
   if (sorted.empty()) return best;
-  std::sort(sorted.begin(), sorted.end());
-  const std::size_t h = sorted.size() / 2;
-  const double median = sorted.size() % 2 ? sorted[h] : 0.5 * (sorted[h - 1] + sorted[h]);
+  const double floor = median(std::move(sorted));
   bool any_above = false;
-  for (double v : end) any_above = any_above || v >= 3 * median;
+  for (double v : end) any_above = any_above || v >= 3 * floor;
   std::vector<double> a(t.size());
   for (std::size_t m = 0; m < modes; ++m) {
-    if (any_above && !(end[m] >= 3 * median)) continue;
+    if (any_above && !(end[m] >= 3 * floor)) continue;
     for (std::size_t k = 0; k < t.size(); ++k) a[k] = spectra[k][m];
     GrowthFit g = fit_growth_rate(t, a, t0, t1);
     if (!std::isfinite(g.rate)) continue;

@@ -366,6 +366,10 @@ struct GrowthFit {
 GrowthFit fit_growth_rate(const std::vector<double>& t, const std::vector<double>& a, double t0,
                           double t1);
 
+// The median of a sample: its middle value, or the mean of the two middle
+// ones for an even count. NaN for an empty sample.
+double median(std::vector<double> v);
+
 // The fastest mode from a time series of spectra (spectra[k][m-1] = |h_m| at
 // t[k]): every mode's rate by fit_growth_rate over [t0, t1]; among the modes
 // whose amplitude at the last sample of the window is at least 3 times the

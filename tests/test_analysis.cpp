@@ -78,6 +78,13 @@ TEST(Analysis, MinimumImage) {
   EXPECT_LE(std::fabs(minimum_image(20.0, 40)), 20.0);
 }
 
+TEST(Analysis, MedianIsTheMiddleValueOrTheMeanOfTheTwo) {
+  EXPECT_EQ(median({3.0, 1.0, 2.0}), 2.0);
+  EXPECT_EQ(median({4.0, 1.0, 3.0, 2.0}), 2.5);
+  EXPECT_EQ(median({7.0}), 7.0);
+  EXPECT_TRUE(std::isnan(median({})));
+}
+
 TEST(Analysis, ThreeStripesGiveMStarThreeAndOrderNearOne) {
   const DiscState d = stripes(3, 6, 0.95);
   const StructureFactor f = big_structure_factor(d, kLx, kLy);
