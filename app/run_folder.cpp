@@ -27,18 +27,18 @@ struct RunInfo {
 RunInfo read_run_info(const fs::path& dir) {
   const fs::path sc = dir / "scenario.toml";
   if (!fs::is_regular_file(sc))
-    throw std::runtime_error(sc.string() + ": no such file (a run folder holds scenario.toml)");
+    throw RenderInputError(sc.string() + ": no such file (a run folder holds scenario.toml)");
   toml::table t;
   try {
     t = toml::parse_file(sc.string());
   } catch (const toml::parse_error& e) {
-    throw std::runtime_error(sc.string() + ":" + std::to_string(e.source().begin.line) + ": " +
-                             std::string(e.description()));
+    throw RenderInputError(sc.string() + ":" + std::to_string(e.source().begin.line) + ": " +
+                           std::string(e.description()));
   }
   auto real = [&](const char* key) {
     const auto v = t.at_path(key).value<double>();
     if (!v || !std::isfinite(*v))
-      throw std::runtime_error(sc.string() + ": key '" + key + "' is missing or not a number");
+      throw RenderInputError(sc.string() + ": key '" + key + "' is missing or not a number");
     return *v;
   };
   RunInfo info;
@@ -54,13 +54,26 @@ RunInfo read_run_info(const fs::path& dir) {
       const auto j = nlohmann::json::parse(in);
       if (j.contains("backend") && j["backend"].is_string()) info.backend = j["backend"];
     } catch (const nlohmann::json::exception& e) {
-      throw std::runtime_error(sum.string() + ": " + e.what());
+      throw RenderInputError(sum.string() + ": " + e.what());
     }
   }
   return info;
 }
 
 }  // namespace
+
+void check_render_video_name(const std::string& name) {
+  const fs::path p(name);
+  const std::string file = p.filename().string();
+  auto refuse = [&](const std::string& why) {
+    throw RenderInputError("--video '" + name + "': " + why +
+                           "; allowed: a file name ending in .mp4 inside the run folder, other than video.mp4 "
+                           "and video_part<k>.mp4 (default render.mp4)");
+  };
+  if (name.empty() || file != name || file == "." || file == "..") refuse("not a plain file name");
+  if (p.extension() != ".mp4" || file.size() <= 4) refuse("does not end in .mp4");
+  if (file == "video.mp4" || file.rfind("video_part", 0) == 0) refuse("the run writes that video itself");
+}
 
 RunRenderResult render_run_folder(const std::string& dir_name, const RunRenderOptions& o) {
   using clock = std::chrono::steady_clock;
@@ -69,9 +82,18 @@ RunRenderResult render_run_folder(const std::string& dir_name, const RunRenderOp
   const RunInfo info = read_run_info(dir);
   const fs::path dump = dir / "dump.lammpstrj";
   if (!fs::is_regular_file(dump))
-    throw std::runtime_error(dump.string() + ": no such file (a run folder holds dump.lammpstrj)");
-  const std::vector<DumpFrame> frames = read_dump(dump.string());
-  if (frames.empty()) throw std::runtime_error(dump.string() + ": no frames");
+    throw RenderInputError(dump.string() + ": no such file (a run folder holds dump.lammpstrj)");
+  std::vector<DumpFrame> frames;
+  try {
+    frames = read_dump(dump.string());
+  } catch (const std::runtime_error& e) {
+    throw RenderInputError(e.what());
+  }
+  if (frames.empty()) throw RenderInputError(dump.string() + ": no frames");
+  for (std::size_t i = 1; i < frames.size(); ++i)
+    if (frames[i].Lx != frames[0].Lx || frames[i].Ly != frames[0].Ly)
+      throw RenderInputError(dump.string() + ": frame " + std::to_string(i) +
+                             " has another box than frame 0; one video needs one tray");
 
   RunRenderResult res;
   const double Lx = frames[0].Lx, Ly = frames[0].Ly;
@@ -87,9 +109,6 @@ RunRenderResult render_run_folder(const std::string& dir_name, const RunRenderOp
   double render_seconds = 0;
   for (std::size_t i = 0; i < frames.size(); i += o.stride) {
     const DumpFrame& f = frames[i];
-    if (f.Lx != Lx || f.Ly != Ly)
-      throw std::runtime_error(dump.string() + ": frame " + std::to_string(i) +
-                               " has another box than frame 0; one video needs one tray");
     const double t = std::isnan(f.time) ? double(f.step) * info.dt : f.time;
     if (o.frame.overlay_text.empty())
       fo.overlay_text = settings_text(info.backend, Lx, Ly, info.drive, info.Gamma, f.discs);
