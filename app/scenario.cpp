@@ -42,7 +42,7 @@ const std::vector<Key>& schema() {
   static const std::vector<Key> keys = {
       {"run.duration", RealRef(REF(duration)), Bound::Positive, "simulated time (s)"},
       {"run.dt", RealRef(REF(dt)), Bound::Positive, "time step (s); the paper uses 6e-6"},
-      {"run.seed", SeedRef(REF(seed)), Bound::NonNegative, "keys every random number (integer)"},
+      {"run.seed", SeedRef(REF(seed)), Bound::NonNegative, "keys every random number (integer, no unit)"},
       {"run.backend", StrRef(REF(backend)), Bound::Any, "physics backend", {"reference", "box2d"}},
       {"run.dump_interval", RealRef(REF(dump_interval)), Bound::Positive,
        "time between frames of dump.lammpstrj (s)"},
@@ -68,7 +68,7 @@ const std::vector<Key>& schema() {
       {"species.big.area_fraction", OptRealRef(REF(big.area_fraction)), Bound::Fraction01,
        "area fraction Phi_b, eq. (6) (1); or give count"},
       {"species.big.count", OptIntRef(REF(big.count)), Bound::NonNegative,
-       "number of discs; or give area_fraction"},
+       "number of discs (discs); or give area_fraction"},
       {"species.small.mass", RealRef(REF(small.mass)), Bound::Positive, "disc mass M_s (g)"},
       {"species.small.drag", RealRef(REF(small.drag)), Bound::Positive, "tray drag mu_s (g/s)"},
       {"species.small.diameter", RealRef(REF(small.diameter)), Bound::Positive,
@@ -85,7 +85,7 @@ const std::vector<Key>& schema() {
       {"init.file", StrRef(REF(init_file)), Bound::Any,
        "dump file, or run folder holding dump.lammpstrj, for kind = \"file\""},
       {"init.frame", IntRef(REF(init_frame)), Bound::Any,
-       "frame of that dump, 0-based; -1 = the last"},
+       "frame of that dump (frame index, 0-based; -1 = the last)"},
       {"init.max_overlap", RealRef(REF(init_max_overlap)), Bound::Fraction01,
        "largest overlap / D accepted in a mixed or layered start (1): 0 = overlap-free; mixed states "
        "above a total area fraction of about 0.86 need > 0 (a compressed start, relaxed by the dynamics)"},
@@ -101,11 +101,11 @@ const std::vector<Key>& schema() {
       {"box2d.substeps", IntRef(REF(box2d_substeps)), Bound::AtLeastOne,
        "b2World::Step calls per time step; drag and noise once per step (1)"},
       {"box2d.warm_starting", BoolRef(REF(box2d_warm_starting)), Bound::Any,
-       "Box2D warm starting; off: with e = 0.8 it blew up dense states"},
+       "Box2D warm starting (bool); off: with e = 0.8 it blew up dense states"},
       {"box2d.continuous", BoolRef(REF(box2d_continuous)), Bound::Any,
-       "time-of-impact collision; off: the walls are thick and speeds are capped at 2 cm per Step"},
+       "time-of-impact collision (bool); off: the walls are thick and speeds are capped at 2 cm per Step"},
       {"box2d.double_positions", BoolRef(REF(box2d_double_positions)), Bound::Any,
-       "keep positions in double beside Box2D's floats (slow drifts far from x = Lx/2 survive)"},
+       "keep positions in double beside Box2D's floats (bool; slow drifts far from x = Lx/2 survive)"},
       {"box2d.wrap_hysteresis", RealRef(REF(box2d_wrap_hysteresis)), Bound::NonNegative,
        "distance past the seam before a disc is wrapped (cm)"},
       {"box2d.ghost_margin", RealRef(REF(box2d_ghost_margin)), Bound::Positive,
@@ -513,7 +513,18 @@ Scenario parse_scenario(const std::string& text, const std::string& name,
     if (key == "species.small.count") s.small.area_fraction.reset();
     if (key == "species.small.area_fraction") s.small.count.reset();
   }
-  check_consistency(s, warnings, check_files);
+  try {
+    check_consistency(s, warnings, check_files);
+  } catch (const ScenarioError& e) {
+    // The message starts with the file's name; the values may be the --set ones.
+    std::string msg = e.what();
+    if (!overrides.empty() && msg.rfind(name + ":", 0) == 0) {
+      std::string sets;
+      for (const std::string& item : overrides) sets += " --set " + item;
+      msg.insert(name.size(), " with" + sets);
+    }
+    throw ScenarioCombinationError(msg);
+  }
   return s;
 }
 

@@ -17,6 +17,14 @@ namespace trayseg {
 struct ScenarioError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+// Every key and value is valid on its own, but together they are not (an
+// area fraction that cannot be packed on this tray, a dt above the limit of
+// this stiffness, a tray narrower than two discs): a point of a sweep grid
+// may be such a scenario and is then left out, where a value that is wrong
+// on its own (a typo) stops the sweep.
+struct ScenarioCombinationError : ScenarioError {
+  using ScenarioError::ScenarioError;
+};
 
 struct SpeciesSpec {
   double mass = 1;         // M (g)
@@ -24,7 +32,7 @@ struct SpeciesSpec {
   double diameter = 1;     // mean D (cm)
   double diameter_sd = 0;  // standard deviation of D (cm); Gaussian cut at +-3 sd
   std::optional<double> area_fraction;  // Phi of eq. (6) (1)
-  std::optional<std::int64_t> count;    // number of discs
+  std::optional<std::int64_t> count;    // number of discs (discs)
 
   // <D^2> of the distribution, D^2 + sd^2 (cm^2), as eq. (6) uses it.
   double mean_square_diameter() const { return diameter * diameter + diameter_sd * diameter_sd; }
@@ -42,8 +50,8 @@ struct Scenario {
   // [run]
   double duration = 10;          // simulated time (s)
   double dt = 6e-6;              // time step (s)
-  std::uint64_t seed = 1;        // keys every random number
-  std::string backend = "reference";
+  std::uint64_t seed = 1;        // keys every random number (integer, no unit)
+  std::string backend = "reference";  // "reference" or "box2d" (name, no unit)
   double dump_interval = 1;      // time between dump frames (s)
   double series_interval = 0.1;  // time between rows of series.csv (s)
 
@@ -57,7 +65,7 @@ struct Scenario {
   double restitution = 0.8;      // e (1)
 
   // [noise]
-  double Gamma = 0.2;            // g^2 cm^2 s^-3
+  double Gamma = 0.2;            // noise strength (g^2 cm^2 s^-3)
   std::string noise_distribution = "uniform";  // "uniform" (fast, the default) or "gaussian"
 
   SpeciesSpec big, small;
@@ -65,7 +73,7 @@ struct Scenario {
   // [init]
   std::string init_kind = "mixed";  // "mixed" | "layers" | "file"
   std::string init_file;            // dump file or run folder, for "file"
-  std::int64_t init_frame = -1;     // frame of that dump (0-based; -1 = last)
+  std::int64_t init_frame = -1;     // frame of that dump (frame index, 0-based; -1 = last)
   double init_max_overlap = 0;      // overlap / D accepted above ~0.86, where no mixed state is overlap-free (1)
 
   // [reference]
@@ -76,9 +84,9 @@ struct Scenario {
   std::int64_t box2d_velocity_iterations = 8;  // solver velocity iterations per Step (1)
   std::int64_t box2d_position_iterations = 3;  // overlap-correction iterations per Step (1)
   std::int64_t box2d_substeps = 1;     // b2World::Step calls per time step (1)
-  bool box2d_warm_starting = false;    // off: it blew up dense states
-  bool box2d_continuous = false;       // time-of-impact collision (off: walls are thick)
-  bool box2d_double_positions = true;  // positions in double beside Box2D's floats
+  bool box2d_warm_starting = false;    // (bool) off: it blew up dense states
+  bool box2d_continuous = false;       // time-of-impact collision (bool; off: walls are thick)
+  bool box2d_double_positions = true;  // positions in double beside Box2D's floats (bool)
   double box2d_wrap_hysteresis = 1.0;  // cm past the seam before a wrap
   double box2d_ghost_margin = 0.5;     // cm of extra ghost strip (> v_max dt)
   double box2d_wall_thickness = 10.0;  // cm
@@ -108,7 +116,8 @@ struct Scenario {
 };
 
 // Parse FILE, apply "key=value" overrides, check every key and value.
-// Throws ScenarioError. Warnings (valid but questionable values) go to *warnings.
+// Throws ScenarioError (ScenarioCombinationError when the keys are valid
+// one by one but not together; its message names the overrides in play). Warnings (valid but questionable values) go to *warnings.
 Scenario load_scenario(const std::string& file, const std::vector<std::string>& overrides,
                        std::vector<std::string>* warnings = nullptr, bool check_files = true);
 

@@ -272,9 +272,10 @@ int sweep_command(const SweepOptions& o, const std::string& self_exe) {
     if (o.grid.empty()) throw ScenarioError("--grid: at least one axis key=v1,v2,... is needed");
     for (const auto& g : o.grid) axes.push_back(parse_axis(g));
     pts = make_points(axes);
-    // Every point is checked before anything runs. A point the scenario
-    // check refuses (an area fraction that cannot be packed, say) is
-    // reported and left out; if every point is refused, so is the sweep.
+    // Every point is checked before anything runs. A point whose values are
+    // valid one by one but not together (an area fraction that cannot be
+    // packed, say) is reported and left out; if every point is refused, so
+    // is the sweep. A value wrong on its own (a typo) stops the sweep.
     std::size_t accepted = 0;
     std::string first_error;
     for (Point& p : pts) {
@@ -283,7 +284,7 @@ int sweep_command(const SweepOptions& o, const std::string& self_exe) {
       try {
         (void)load_scenario(o.scenario, ov);
         ++accepted;
-      } catch (const ScenarioError& e) {
+      } catch (const ScenarioCombinationError& e) {
         p.refused = e.what();
         if (first_error.empty()) first_error = "sweep point " + p.name + ": " + e.what();
       }
