@@ -243,16 +243,26 @@ std::string read_text(const fs::path& p) {
   return ss.str();
 }
 
-// Files a run writes besides the main outputs; a --force run removes those
-// of an earlier run, so that they cannot be mistaken for its own.
+// Files an earlier run in the folder may have left that this run does not
+// necessarily write again: its videos and snapshots (this run may have
+// --no-video or other snapshot times), checkpoints, a failure state, and
+// what `trayseg render` and `trayseg analyze` wrote from its dump. A --force
+// run removes them, so that they cannot be mistaken for its own. (The main
+// outputs are rewritten anyway.)
 void remove_stale_run_files(const fs::path& out) {
   for (const char* f : {kCheckpointFile, kCheckpointPrevFile, "checkpoint.bin.tmp", "checkpoint.prev.bin.tmp",
-                        "checkpoint.refused.bin", "failure_state.lammpstrj", "summary.json.tmp"})
+                        "checkpoint.refused.bin", "failure_state.lammpstrj", "summary.json.tmp", "video.mp4",
+                        "render.mp4", "last_frame.png", "analysis.csv", "analysis.json", "g_r.csv",
+                        "interface_spectrum.csv"})
     fs::remove(out / f);
+  std::vector<fs::path> stale;
   for (const auto& e : fs::directory_iterator(out)) {
     const std::string name = e.path().filename().string();
-    if (name.rfind("video_part", 0) == 0 && e.path().extension() == ".mp4") fs::remove(e.path());
+    const std::string ext = e.path().extension().string();
+    if ((name.rfind("video_part", 0) == 0 && ext == ".mp4") || (name.rfind("snapshot_", 0) == 0 && ext == ".png"))
+      stale.push_back(e.path());
   }
+  for (const fs::path& f : stale) fs::remove(f);  // not while iterating the folder
 }
 
 // Everything a run needs, made by run_command (fresh) or resume_command.
@@ -342,11 +352,15 @@ int execute(Session& ss) {
   ropt.overlay_text = settings_text(backend.name(), m, ss.init);
   VideoSink video;
   double render_seconds = 0;
+  std::vector<std::string> snapshots_written;  // for the closing "wrote" line
   auto render_now = [&](bool to_video, bool snapshot) {
     const auto r0 = clock::now();
     const cv::Mat frame = render_frame(state, m, backend.time(), ropt);
     if (to_video) video.add(frame);
-    if (snapshot) write_png((out / snapshot_name(double(backend.step_count()) * dt)).string(), frame);
+    if (snapshot) {
+      snapshots_written.push_back(snapshot_name(double(backend.step_count()) * dt));
+      write_png((out / snapshots_written.back()).string(), frame);
+    }
     render_seconds += std::chrono::duration<double>(clock::now() - r0).count();
   };
   if (ss.video) {
@@ -549,7 +563,7 @@ int execute(Session& ss) {
   j["particle_steps_per_second"] = physics_wall > 0 ? double(step - step0) * double(n) / physics_wall : 0.0;
   j["wall_seconds_per_simulated_second"] =
       backend.time() > 0 ? (prior_wall + wall) / backend.time() : 0.0;
-  j["threads"] = ss.threads;
+  j["threads"] = backend.threads();  // those used: Box2D steps on one
   if (!codec.empty()) {
     j["video"] = {{"file", video_file}, {"codec", codec}, {"frames", video_frames},
                   {"fps", s.video_fps}, {"speedup", s.video_speedup}};
@@ -583,8 +597,9 @@ int execute(Session& ss) {
     return 128 + stop_signal;
   }
   std::cerr << (status == kExitOk ? "wrote " : "partial outputs (status \"failed\" in summary.json): ") << out.string()
-            << "/{scenario.toml,dump.lammpstrj,series.csv,summary.json" << (codec.empty() ? "" : "," + video_file)
-            << "}\n";
+            << "/{scenario.toml,dump.lammpstrj,series.csv,summary.json" << (codec.empty() ? "" : "," + video_file);
+  for (const std::string& f : snapshots_written) std::cerr << "," << f;
+  std::cerr << "}\n";
   return status;
 }
 
@@ -605,6 +620,18 @@ void check_output_folder(const fs::path& out, bool force) {
                         ": exists and is not an empty folder; choose another or pass --force");
   if (fs::exists(out) && !fs::is_directory(out))
     throw ScenarioError("--out " + out.string() + ": exists and is not a folder");
+  if (!fs::exists(out)) {
+    // Whether it can be made: make it, then remove what was made (the
+    // outermost folder that was missing, and so everything in it).
+    fs::path top = fs::absolute(out).lexically_normal();
+    if (top.filename().empty()) top = top.parent_path();  // a trailing '/'
+    while (top.has_parent_path() && top.parent_path() != top && !fs::exists(top.parent_path()))
+      top = top.parent_path();
+    std::error_code ec;
+    fs::create_directories(out, ec);
+    if (ec) throw ScenarioError("--out " + out.string() + ": the folder cannot be made (" + ec.message() + ")");
+    fs::remove_all(top, ec);
+  }
 }
 
 void refuse_initial_state(const Scenario& s, const DiscState& init, const std::string& backend, GuardTrip t) {

@@ -22,7 +22,7 @@ struct RunOptions {
   std::string scenario;               // scenario file
   std::string out;                    // output folder ("" = runs/<scenario name>)
   std::vector<std::string> overrides; // key=value
-  int threads = 0;                    // 0 = all cores
+  int threads = 0;                    // worker threads (threads; 0 = all cores)
   bool force = false;                 // allow writing into a non-empty folder
   bool progress = true;               // progress line on stderr
   bool video = true;                  // write video.mp4 and the snapshots
@@ -45,7 +45,8 @@ std::vector<std::pair<std::string, std::string>> library_versions();
 Scenario load_for_output(const std::string& file, const std::vector<std::string>& overrides,
                          const std::filesystem::path& out, bool force);
 // Its folder check alone, for commands without a scenario file: a non-empty
-// folder needs `force`, a file is never one. Throws ScenarioError.
+// folder needs `force`, a file is never one, and a folder that cannot be
+// made (a missing or read-only parent) is refused. Throws ScenarioError.
 void check_output_folder(const std::filesystem::path& out, bool force);
 
 // Refuses (ScenarioError naming the scenario, and init.file if it gave the
@@ -70,7 +71,7 @@ int run_command(const RunOptions& options);
 struct ResumeOptions {
   std::string dir;         // run folder
   std::string checkpoint;  // checkpoint file ("" = DIR/checkpoint.bin)
-  int threads = 0;         // 0 = all cores
+  int threads = 0;         // worker threads (threads; 0 = all cores)
   bool progress = true;    // progress line on stderr
   bool video = true;       // false: no video for the resumed part
 };

@@ -39,10 +39,10 @@ struct Model {
   double kn = 2e5;          // contact spring constant (g/s^2)
   double restitution = 0.8; // normal restitution e, all pairs and walls (1)
   double Gamma = 0.2;       // noise strength (g^2 cm^2 s^-3)
-  NoiseDistribution noise_distribution = NoiseDistribution::Gaussian;
+  NoiseDistribution noise_distribution = NoiseDistribution::Gaussian;  // of the unit-variance variates (no unit)
   double dt = 6e-6;         // time step (s)
-  std::uint64_t seed = 1;   // keys every random number
-  std::array<TrayBath::SpeciesParams, kSpeciesCount> species{{{1.0, 0.28}, {0.03, 0.34}}};
+  std::uint64_t seed = 1;   // keys every random number (integer, no unit)
+  std::array<TrayBath::SpeciesParams, kSpeciesCount> species{{{1.0, 0.28}, {0.03, 0.34}}};  // mass (g), drag (g/s)
 
   PairCoefficients pair(int a, int b) const {
     return pair_coefficients(kn, restitution, effective_mass(species[a].mass, species[b].mass));
@@ -125,6 +125,9 @@ class Backend {
     double median = 0, p90 = 0, p99 = 0;
   };
   virtual std::vector<PhaseTime> profile() const { return {}; }
+  // Worker threads the backend steps with (1 for Box2D; the reference uses
+  // at most one per 64 discs). (threads)
+  virtual int threads() const { return 1; }
 
   double time() const { return double(step_count()) * model().dt; }
 };
@@ -180,7 +183,7 @@ class BlobReader {
 };
 
 struct BackendOptions {
-  int threads = 1;        // worker threads (results do not depend on it)
+  int threads = 1;        // worker threads (threads; results do not depend on it)
   double skin = 0.15;     // neighbour-list skin (cm), reference backend
 };
 

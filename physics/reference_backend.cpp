@@ -209,6 +209,7 @@ class ReferenceBackend final : public Backend {
   }
 
   std::string name() const override { return "reference"; }
+  int threads() const override { return threads_; }
   std::uint64_t step_count() const override { return step_; }
   const Model& model() const override { return m_; }
 
