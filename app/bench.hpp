@@ -12,12 +12,12 @@
 namespace trayseg {
 
 struct BenchOptions {
-  std::string scenario = "scenarios/stripes.toml";
-  std::vector<std::string> overrides;
-  std::vector<int> threads = {1, 2};
+  std::string scenario = "scenarios/stripes.toml";  // scenario file (path)
+  std::vector<std::string> overrides;               // key=value
+  std::vector<int> threads = {1, 2};                // thread counts compared (threads)
   double seconds = 3;   // wall time per measurement (s)
-  int rounds = 3;       // alternating rounds; the best of each thread count is kept
-  bool per_core = true;  // also one thread pinned to each core: the machine's own ceiling
+  int rounds = 3;       // alternating rounds (rounds); the best of each thread count is kept
+  bool per_core = true;  // (bool) also one thread pinned to each core: the machine's own ceiling
 };
 
 int bench_command(const BenchOptions& o);

@@ -223,6 +223,7 @@ int depletion_command(const DepletionOptions& o) {
   // Inelastic collisions (e < 1) cool the dense bath below Gamma/mu_s.
   j["kT_small_measured_erg"] = kT_measured;
   j["small_diameter_cm"] = s.small.diameter;
+  j["V0_gap_cm"] = gaps.front();  // V0: V at the smallest gap, the paper's V(0)
   j["V0_over_kT"] = V.front() / kT;
   j["V0_err_over_kT"] = std::sqrt(var_v.front()) / kT;
   j["V_max_over_kT"] = V[kmax] / kT;
@@ -241,8 +242,8 @@ int depletion_command(const DepletionOptions& o) {
   const PlotResult p = gnuplot_figure(out, "depletion", figure_script(s.small.diameter));
   if (!p.ok) std::cerr << "warning: no depletion.png: " << p.message << "\n";
   std::cerr << "wrote " << out.string() << "/{depletion.csv,depletion.json" << (p.ok ? ",depletion.png" : "")
-            << ",scenario.toml}: V max " << V[kmax] / kT << " kT at r = " << gaps[kmax] << " cm, V(0) = "
-            << V.front() / kT << " kT\n";
+            << ",scenario.toml}: V max " << V[kmax] / kT << " kT at r = " << gaps[kmax] << " cm, V(" << gaps.front()
+            << " cm) = " << V.front() / kT << " kT (the smallest gap; the paper's V(0))\n";
   return kExitOk;
 }
 

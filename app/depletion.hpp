@@ -36,7 +36,7 @@ struct DepletionOptions {
   std::string gaps = "0:0.05:2.1";     // surface gaps (cm): first:step:last, or a comma list
   double equilibrate = 2.0;            // time before averaging (s)
   int blocks = 20;                     // blocks of the average (1)
-  int threads = 0;                     // gaps run at once (0 = all cores)
+  int threads = 0;                     // gaps run at once (gaps; 0 = all cores)
   bool force = false;                  // allow writing into a non-empty folder
   bool progress = true;                // progress lines on stderr
 };

@@ -363,6 +363,20 @@ int stability_command(const Options& o) {
     std::cerr << "error: --jobs " << o.jobs << ": at least 1\n";
     return kExitBadInput;
   }
+  {  // every part of --only must select a case: a typo would give an empty report
+    std::stringstream ss(o.only);
+    const std::vector<Case> all = cases();
+    for (std::string part; std::getline(ss, part, ',');) {
+      bool any = false;
+      for (const auto& c : all) any = any || (!part.empty() && c.name.find(part) != std::string::npos);
+      if (!any) {
+        std::cerr << "error: --only '" << o.only << "': '" << part << "' is in no case's name; the cases are:";
+        for (const auto& c : all) std::cerr << " " << c.name;
+        std::cerr << "\n";
+        return kExitBadInput;
+      }
+    }
+  }
   try {
     check_output_folder(out, o.force);
   } catch (const ScenarioError& e) {

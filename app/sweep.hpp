@@ -51,9 +51,9 @@ struct SweepOptions {
   std::string out;                     // output folder ("" = runs/sweep_<scenario name>)
   std::vector<std::string> overrides;  // key=value for every point
   std::vector<std::string> grid;       // key=v1,v2,...: the axes (first = horizontal)
-  int jobs = 0;                        // runs at once (0 = all cores)
+  int jobs = 0;                        // runs at once (runs; 0 = all cores)
   bool video = false;                  // video.mp4 per point (off: thumbnails come from the dumps)
-  bool progress = true;
+  bool progress = true;                // progress lines on stderr (bool)
   double window = 10.0;                // classification window at the end of each run (s)
   double order_segregated = 0.25;      // order parameter above which a state is segregated (1)
   double msd_glass = 0.05;             // msd over the window below which a state is arrested (D_b^2)

@@ -43,8 +43,8 @@ double minimum_image(double dx, double Lx);
 // like_shuffled = 1 (no small disc to mix with).
 struct SegregationOptions {
   double neighbour_factor = 1.2;  // neighbour cut-off in units of the contact distance (1)
-  int shuffles = 4;               // label permutations averaged for the baseline (>= 1)
-  std::uint64_t seed = 1;         // keys the permutations
+  int shuffles = 4;               // label permutations averaged for the baseline (permutations, >= 1)
+  std::uint64_t seed = 1;         // keys the permutations (integer, no unit)
 };
 
 struct Segregation {

@@ -55,7 +55,7 @@ struct PackingRequest {
   double Lx = 40, Ly = 20;       // tray (cm): periodic in x, walls at y = 0, Ly
   std::vector<double> diameter;  // D of each disc (cm)
   std::vector<double> ylo, yhi;  // band each disc must stay in (cm): walls of the packing
-  std::uint64_t seed = 1;
+  std::uint64_t seed = 1;        // keys the random placement (integer, no unit)
   double gap = 1e-3;             // smallest surface gap left between discs and walls, relative to D (1)
   // Largest overlap / D accepted when no overlap-free state is reached (1).
   // 0: refuse. > 0: a "compressed start": the jammed hard-disc state is
