@@ -160,6 +160,81 @@ TEST(ScenarioCli, BadInputExitsTwoAndWritesNothing) {
   fs::remove_all(dir);
 }
 
+// Keys valid one by one but not together: the message names the --set in
+// play, not only the file (whose own value is fine).
+TEST(Scenario, CombinationErrorNamesTheOverrides) {
+  const std::string file = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
+  try {
+    load_scenario(file, {"tray.Ly=0.5"});
+    FAIL() << "a tray narrower than two discs was accepted";
+  } catch (const ScenarioCombinationError& e) {
+    EXPECT_NE(std::string(e.what()).find(file + " with --set tray.Ly=0.5: key 'tray.Ly' = 0.5"), std::string::npos)
+        << e.what();
+  }
+  // A value wrong on its own is not a combination error.
+  try {
+    load_scenario(file, {"tray.Ly=abc"});
+    FAIL() << "a string was read as a number";
+  } catch (const ScenarioCombinationError& e) {
+    FAIL() << "a typo taken for a combination: " << e.what();
+  } catch (const ScenarioError& e) {
+    EXPECT_NE(std::string(e.what()).find("--set tray.Ly=abc"), std::string::npos) << e.what();
+  }
+}
+
+// An --out that cannot be made is refused before any work, and the check
+// leaves no folder behind; one that can be made is made by the run only.
+TEST(ScenarioCli, OutputFolderThatCannotBeMadeIsRefused) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "trayseg_cli_out";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "afile") << "x";
+  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml --set run.duration=0.01 --no-progress";
+  EXPECT_EQ(run_cli("run " + scen + " --out " + (dir / "afile" / "sub").string()), 2);
+  EXPECT_EQ(run_cli("stability --only nosuchcase --out " + (dir / "st").string()), 2);
+  EXPECT_FALSE(fs::exists(dir / "st"));
+  // A folder two levels down that can be made: the run makes it.
+  EXPECT_EQ(run_cli("run " + scen + " --no-video --out " + (dir / "a" / "b").string()), 0);
+  EXPECT_TRUE(fs::is_regular_file(dir / "a" / "b" / "summary.json"));
+  fs::remove_all(dir);
+}
+
+// --force rewrites a folder: what an earlier run (or a render or analysis of
+// it) left that this run does not write again is removed, so a stale video
+// or snapshot is not taken for this run's. A render never writes over the
+// run's own video nor outside the folder.
+TEST(ScenarioCli, ForceRemovesStaleOutputsAndRenderKeepsTheRunsVideo) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / "trayseg_cli_force";
+  fs::remove_all(out);
+  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) +
+                           "/scenarios/stripes.toml --set run.duration=0.4 --set run.dump_interval=0.2 --no-progress";
+  ASSERT_EQ(run_cli("run " + scen + " --out " + out.string()), 0);
+  ASSERT_TRUE(fs::is_regular_file(out / "video.mp4"));
+  const auto video_size = fs::file_size(out / "video.mp4");
+  for (const std::string& name : {std::string("video.mp4"), std::string("video_part2.mp4"), std::string("../x.mp4"),
+                                  std::string("sub/x.mp4"), std::string("x.avi")})
+    EXPECT_EQ(run_cli("render " + out.string() + " --video " + name), 2) << name;
+  EXPECT_EQ(fs::file_size(out / "video.mp4"), video_size);
+  EXPECT_FALSE(fs::exists(out.parent_path() / "x.mp4"));
+  ASSERT_EQ(run_cli("render " + out.string()), 0);
+  EXPECT_TRUE(fs::is_regular_file(out / "render.mp4"));
+  EXPECT_TRUE(fs::is_regular_file(out / "last_frame.png"));
+  std::ofstream(out / "snapshot_5s.png") << "stale";
+  std::ofstream(out / "analysis.csv") << "stale";
+  std::ofstream(out / "notes.txt") << "the user's own";
+  ASSERT_EQ(run_cli("run " + scen + " --no-video --force --out " + out.string()), 0);
+  for (const char* f : {"video.mp4", "render.mp4", "last_frame.png", "snapshot_5s.png", "analysis.csv"})
+    EXPECT_FALSE(fs::exists(out / f)) << f;
+  EXPECT_TRUE(fs::is_regular_file(out / "notes.txt"));  // not a run's file: kept
+  EXPECT_TRUE(fs::is_regular_file(out / "summary.json"));
+  // A render needs the run's dump.
+  fs::remove(out / "dump.lammpstrj");
+  EXPECT_EQ(run_cli("render " + out.string()), 2);
+  fs::remove_all(out);
+}
+
 TEST(ScenarioCli, ShortRunWritesEveryOutput) {
   namespace fs = std::filesystem;
   const fs::path out = fs::temp_directory_path() / "trayseg_cli_run";

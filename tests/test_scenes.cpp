@@ -100,6 +100,10 @@ TEST(Sweep, RunsPointsResumesAndRefusesAnotherSweep) {
   EXPECT_EQ(run_binary(common + " --grid species.small.area_fraction=0.2"), 2);
   EXPECT_EQ(run_binary(common + " --grid no.such_key=1,2"), 2);
   fs::remove_all(out);
+  // A grid value wrong on its own (a typo) stops the sweep before any run,
+  // where a point that cannot be packed was left out above.
+  EXPECT_EQ(run_binary(common + " --grid species.small.area_fraction=0.1,abc"), 2);
+  EXPECT_FALSE(fs::exists(out));
 }
 
 // A run.seed axis pools each setting's seeds into ensemble.csv: the mean and
