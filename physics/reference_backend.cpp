@@ -398,6 +398,16 @@ class ReferenceBackend final : public Backend {
       for (std::uint32_t k : id)
         if (k >= n || seen[k]++) throw std::runtime_error("checkpoint blob: bad disc numbering");
     }
+    // Of this backend's discs: each keeps its radius and species (a blob of
+    // another scenario with as many discs would otherwise run under this
+    // one's model), and a disc is held or not.
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::size_t now = slot_[id[i]];
+      if (v[12][i] != radius_[now] || species[i] != species_[now] || fixed[i] > 1)
+        throw std::runtime_error("checkpoint blob: disc " + std::to_string(id[i]) +
+                                 " has another radius, species or hold flag than this backend's (a blob of another "
+                                 "scenario?)");
+    }
     step_ = step; diag_step_ = diag_step;
     Doubles* dst[] = {&x_, &y_, &vx_, &vy_, &fx_, &fy_, &x0_, &y0_, &wall_bottom_, &wall_top_,
                       &fixed_ix_, &fixed_iy_, &radius_};

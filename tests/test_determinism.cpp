@@ -152,7 +152,7 @@ TEST(Determinism, RestoredCheckpointContinuesBitIdentically) {
   EXPECT_GT(d0.elapsed, 0.0);
 }
 
-// A blob from another state size, or a truncated one, is refused.
+// A blob from another state size, a truncated one, or one of other discs is refused.
 TEST(Determinism, RestoreRefusesABlobThatDoesNotFit) {
   const Scenario s = load_scenario(std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml", {});
   const DiscState init = build_initial_state(s);
@@ -164,6 +164,16 @@ TEST(Determinism, RestoreRefusesABlobThatDoesNotFit) {
   fewer.resize(init.size() - 1);
   auto c = make_backend(s, fewer, 1);
   EXPECT_THROW(c->restore(b->save()), std::runtime_error);
+  // As many discs, other diameters (another seed's draw): refused, and the
+  // backend is left as it was.
+  const Scenario s2 = load_scenario(std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml", {"run.seed=2"});
+  const DiscState init2 = build_initial_state(s2);
+  ASSERT_EQ(init2.size(), init.size());
+  auto d = make_backend(s2, init2, 1);
+  EXPECT_THROW(d->restore(b->save()), std::runtime_error);
+  DiscState after;
+  d->read_state(after);
+  EXPECT_EQ(state_hash(after), state_hash(init2));
 }
 
 // The bench on a small tray: threads give the same bits, and the machine's
