@@ -28,16 +28,16 @@ DiscState from_file(const Scenario& s) {
   try {
     frames = read_dump(p.string());
   } catch (const std::exception& e) {
-    throw ScenarioError(s.source + ": key 'init.file': " + e.what());
+    throw ScenarioError(s.where() + ": key 'init.file': " + e.what());
   }
-  if (frames.empty()) throw ScenarioError(s.source + ": key 'init.file': " + p.string() + " holds no frame");
+  if (frames.empty()) throw ScenarioError(s.where() + ": key 'init.file': " + p.string() + " holds no frame");
   const std::int64_t k = s.init_frame < 0 ? std::int64_t(frames.size()) - 1 : s.init_frame;
   if (k >= std::int64_t(frames.size()))
-    throw ScenarioError(s.source + ": key 'init.frame' = " + std::to_string(s.init_frame) +
+    throw ScenarioError(s.where() + ": key 'init.frame' = " + std::to_string(s.init_frame) +
                         ": the dump has frames 0.." + std::to_string(frames.size() - 1));
   const DumpFrame& f = frames[std::size_t(k)];
   if (std::abs(f.Lx - s.Lx) > 1e-9 * s.Lx || std::abs(f.Ly - s.Ly) > 1e-9 * s.Ly)
-    throw ScenarioError(s.source + ": key 'init.file': the dump's tray is " + std::to_string(f.Lx) +
+    throw ScenarioError(s.where() + ": key 'init.file': the dump's tray is " + std::to_string(f.Lx) +
                         " x " + std::to_string(f.Ly) + " cm, the scenario's " + std::to_string(s.Lx) +
                         " x " + std::to_string(s.Ly) + " cm");
   DiscState d = f.discs;
@@ -94,7 +94,7 @@ PackingRequest packing_request(const Scenario& s, DiscState& d) {
 void place(const Scenario& s, const PackingRequest& rq, DiscState& d) {
   const PackingResult res = pack_discs(rq);
   if (!res.ok)
-    throw ScenarioError(s.source + ": keys 'species.*.area_fraction': cannot pack " +
+    throw ScenarioError(s.where() + ": keys 'species.*.area_fraction': cannot pack " +
                         std::to_string(d.size()) + " discs without overlap (" + res.message + ")" +
                         (s.init_max_overlap > 0 || !rq.fixed.empty()
                              ? std::string()
@@ -115,15 +115,15 @@ DiscState build_initial_state(const Scenario& s) {
 
 DiscState build_fixed_pair_state(const Scenario& s, double gap) {
   if (species_count(s.big, s.Lx, s.Ly) != 2)
-    throw ScenarioError(s.source + ": key 'species.big.count': the fixed-pair scene needs exactly 2 big discs");
+    throw ScenarioError(s.where() + ": key 'species.big.count': the fixed-pair scene needs exactly 2 big discs");
   if (s.init_kind != "mixed")
-    throw ScenarioError(s.source + ": key 'init.kind' = \"" + s.init_kind +
+    throw ScenarioError(s.where() + ": key 'init.kind' = \"" + s.init_kind +
                         "\": the fixed-pair scene places its discs itself; use \"mixed\"");
   DiscState d;
   PackingRequest rq = packing_request(s, d);
   const double half = 0.5 * (0.5 * (d.diameter[0] + d.diameter[1]) + gap);  // centre to midpoint (cm)
   if (!(gap >= 0) || 2 * half + d.diameter[0] > s.Lx / 2)
-    throw ScenarioError(s.source + ": gap " + std::to_string(gap) + " cm: must be >= 0 and leave the pair "
+    throw ScenarioError(s.where() + ": gap " + std::to_string(gap) + " cm: must be >= 0 and leave the pair "
                         "shorter than half the tray (" + std::to_string(s.Lx / 2) + " cm)");
   rq.fixed.assign(d.size(), 0);
   rq.x_fixed.assign(d.size(), 0);

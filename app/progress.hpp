@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 
 namespace trayseg {
@@ -30,7 +31,7 @@ class Progress {
   void print(double t, double total, double wall, double ps, bool last) {
     const double frac = total > 0 ? t / total : 1;
     const double done = total > t_start_ ? (t - t_start_) / (total - t_start_) : 1;  // of this part
-    const double eta = done > 0 ? wall * (1 - done) / done : 0;
+    const double eta = done > 0 ? std::max(0.0, wall * (1 - done) / done) : 0;  // t may pass total by rounding
     std::fprintf(stderr, "%st = %.3f / %.3f s  %5.1f%%  ETA %.0f s  %.3g particle-steps/s%s",
                  tty_ ? "\r" : "", t, total, 100 * frac, eta, wall > 0 ? ps / wall : 0.0,
                  tty_ ? (last ? "\n" : "   ") : "\n");

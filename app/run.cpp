@@ -58,10 +58,10 @@ std::unique_ptr<Backend> make_backend(const Scenario& s, const DiscState& init, 
     try {
       return make_box2d_backend(s.model(), init, b);
     } catch (const std::invalid_argument& e) {
-      throw ScenarioError(s.source + ": [box2d]: " + e.what());
+      throw ScenarioError(s.where() + ": [box2d]: " + e.what());
     }
   }
-  throw ScenarioError(s.source + ": key 'run.backend' = \"" + s.backend + "\": no such backend");
+  throw ScenarioError(s.where() + ": key 'run.backend' = \"" + s.backend + "\": no such backend");
 }
 
 int resolve_threads(int requested) {
@@ -637,7 +637,7 @@ void check_output_folder(const fs::path& out, bool force) {
 void refuse_initial_state(const Scenario& s, const DiscState& init, const std::string& backend, GuardTrip t) {
   t.cause = s.init_kind == "file" ? "the dump holds it; choose another init.file or init.frame"
                                   : "a defect of the initial packing; please report it";
-  throw ScenarioError(s.source + ": the initial state" +
+  throw ScenarioError(s.where() + ": the initial state" +
                       (s.init_kind == "file" ? " (init.file = \"" + s.init_file + "\")" : std::string()) +
                       " is refused: " + describe(t, init, 0, 0.0, backend));
 }
@@ -659,6 +659,8 @@ int run_command(const RunOptions& o) {
   const auto t_init = clock::now();
   try {
     ss.s = load_for_output(o.scenario, o.overrides, ss.out, o.force);
+    // A dense start takes seconds to pack: say what is happening.
+    if (ss.progress && ss.s.init_kind != "file") std::cerr << "packing the initial state (init.kind = " << ss.s.init_kind << ")\n";
     ss.init = build_initial_state(ss.s);
     // An initial state the guard refuses (a hostile init.file) is bad input.
     const std::string name = ss.s.backend;

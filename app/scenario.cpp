@@ -5,8 +5,10 @@
 #define TOML_EXCEPTIONS 1
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -157,15 +159,63 @@ std::string table_prefix(const std::string& path) {
 }
 
 // Shortest decimal text that reads back as exactly v, valid as TOML.
+// "4e+01" -> "4e1", "6e-06" -> "6e-6" (TOML and strtod read both).
+std::string tidy_exponent(std::string s) {
+  const std::size_t e = s.find('e');
+  if (e == std::string::npos) return s;
+  std::size_t i = e + 1;
+  std::string sign;
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) {
+    if (s[i] == '-') sign = "-";
+    ++i;
+  }
+  while (i + 1 < s.size() && s[i] == '0') ++i;
+  return s.substr(0, e + 1) + sign + s.substr(i);
+}
+
+// The shortest text that reads back as v exactly, in plain digits from 1e-4
+// to 1e15 ("40.0", not "4e+01") and with a tidy exponent beyond.
 std::string format_real(double v) {
   char buf[64];
-  for (int prec = 1; prec <= 17; ++prec) {
+  int prec = 1;
+  for (; prec <= 17; ++prec) {
     std::snprintf(buf, sizeof buf, "%.*g", prec, v);
     if (std::strtod(buf, nullptr) == v) break;
   }
   std::string s = buf;
+  const std::size_t e = s.find('e');
+  if (e != std::string::npos) {
+    const int exponent = std::atoi(s.c_str() + e + 1);
+    if (exponent >= 0 && exponent < 16) {
+      char fixed[64];
+      std::snprintf(fixed, sizeof fixed, "%.*f", std::max(0, prec - 1 - exponent), v);
+      if (std::strtod(fixed, nullptr) == v) s = fixed;
+    }
+    s = tidy_exponent(s);
+  }
   if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // "n": nan/inf never reach here
   return s;
+}
+
+// A derived number for a message: four significant digits.
+std::string format_short(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return tidy_exponent(buf);
+}
+
+// A limit for a message: four significant digits, rounded down, so that a
+// value taken from the message stays within the limit.
+std::string format_limit(double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.3e", v);
+  double r = std::strtod(buf, nullptr);
+  if (r > v) {
+    const double scale = std::pow(10.0, std::floor(std::log10(v)) - 3);
+    std::snprintf(buf, sizeof buf, "%.3e", r - scale);
+  }
+  std::snprintf(buf, sizeof buf, "%.4g", std::strtod(buf, nullptr));
+  return tidy_exponent(buf);
 }
 
 std::string format_string(const std::string& s) {
@@ -175,6 +225,7 @@ std::string format_string(const std::string& s) {
 }
 
 std::string node_text(const toml::node& n) {
+  if (const auto* f = n.as_floating_point()) return format_real(f->get());  // toml++ prints 17 digits
   std::ostringstream os;
   n.visit([&](auto&& v) { os << v; });
   return os.str();
@@ -354,10 +405,10 @@ void check_consistency(const Scenario& s, std::vector<std::string>* warnings, bo
                                s.small.diameter + 3 * s.small.diameter_sd);
   if (s.Lx < 4 * dmax)
     throw ScenarioError(w + ": key 'tray.Lx' = " + format_real(s.Lx) +
-                        ": must be at least 4 largest diameters (" + format_real(4 * dmax) + " cm)");
+                        ": must be at least 4 largest diameters (" + format_short(4 * dmax) + " cm)");
   if (s.Ly < 2 * dmax)
     throw ScenarioError(w + ": key 'tray.Ly' = " + format_real(s.Ly) +
-                        ": must be at least 2 largest diameters (" + format_real(2 * dmax) + " cm)");
+                        ": must be at least 2 largest diameters (" + format_short(2 * dmax) + " cm)");
   // Area fraction: "mixed" reaches 0.88; layers hold each species in half the tray.
   if (s.init_kind != "file") {
     const double fb = s.big.nominal_area_fraction(s.Lx, s.Ly);
@@ -365,12 +416,12 @@ void check_consistency(const Scenario& s, std::vector<std::string>* warnings, bo
     const double limit = 0.88;
     if (s.init_kind == "mixed" && fb + fs > limit)
       throw ScenarioError(w + ": keys 'species.big' and 'species.small': total area fraction " +
-                          format_real(fb + fs) + " cannot be packed as a mixed state; at most " +
+                          format_short(fb + fs) + " cannot be packed as a mixed state; at most " +
                           format_real(limit));
     if (s.init_kind == "layers" && std::max(fb, fs) * 2 > limit)
       throw ScenarioError(w + ": init.kind = \"layers\": a species at area fraction " +
-                          format_real(std::max(fb, fs)) + " fills its half of the tray to " +
-                          format_real(2 * std::max(fb, fs)) + "; at most " + format_real(limit));
+                          format_short(std::max(fb, fs)) + " fills its half of the tray to " +
+                          format_short(2 * std::max(fb, fs)) + "; at most " + format_real(limit));
   }
   // Time step against the stiffest contact (reference backend only: Box2D
   // resolves contacts as hard constraints and has no spring).
@@ -380,12 +431,12 @@ void check_consistency(const Scenario& s, std::vector<std::string>* warnings, bo
   if (s.backend == "reference") {
     if (s.dt > dt_limit)
       throw ScenarioError(w + ": key 'run.dt' = " + format_real(s.dt) +
-                          ": above the stability limit " + format_real(dt_limit) +
+                          ": above the stability limit " + format_limit(dt_limit) +
                           " s of the stiffest contact (" + stiffest +
-                          "); use at most t_c/20 = " + format_real(tc_min / 20) + " s");
+                          "); use at most t_c/20 = " + format_limit(tc_min / 20) + " s");
     if (s.dt > tc_min / 20 && warnings)
       warnings->push_back("run.dt = " + format_real(s.dt) + " s is above t_c/20 = " +
-                          format_real(tc_min / 20) + " s of the fastest contact: collisions are "
+                          format_limit(tc_min / 20) + " s of the fastest contact: collisions are "
                           "resolved with fewer than 20 steps and e, t_c lose accuracy");
   }
 }
@@ -513,16 +564,16 @@ Scenario parse_scenario(const std::string& text, const std::string& name,
     if (key == "species.small.count") s.small.area_fraction.reset();
     if (key == "species.small.area_fraction") s.small.count.reset();
   }
+  if (!overrides.empty()) {
+    s.with_overrides = " with";
+    for (const std::string& item : overrides) s.with_overrides += " --set " + item;
+  }
   try {
     check_consistency(s, warnings, check_files);
   } catch (const ScenarioError& e) {
     // The message starts with the file's name; the values may be the --set ones.
     std::string msg = e.what();
-    if (!overrides.empty() && msg.rfind(name + ":", 0) == 0) {
-      std::string sets;
-      for (const std::string& item : overrides) sets += " --set " + item;
-      msg.insert(name.size(), " with" + sets);
-    }
+    if (msg.rfind(name + ":", 0) == 0) msg.insert(name.size(), s.with_overrides);
     throw ScenarioCombinationError(msg);
   }
   return s;

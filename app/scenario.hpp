@@ -46,6 +46,9 @@ struct SpeciesSpec {
 
 struct Scenario {
   std::string source;  // the file it was read from
+  std::string with_overrides;  // " with --set k=v ..." of the overrides applied, or ""
+  // The file and the overrides, for a message about values that may be either's.
+  std::string where() const { return source + with_overrides; }
 
   // [run]
   double duration = 10;          // simulated time (s)

@@ -116,3 +116,12 @@ row "resume: no checkpoint.bin" -- resume r
 row "unknown flag" -- run "$stripes" --no-such-flag
 row "\`--threads -1\`" -- run "$stripes" --threads -1
 row "render: folder without a dump" -- render "$w"
+mkdir -p "$w/rv" && cp "$stripes" "$w/rv/scenario.toml" && printf '%s1 1 0.5 1 1 0 0\n2 2 0.35 3 3 0 0\n' "$dump_head" > "$w/rv/dump.lammpstrj"
+row "render: \`--video video.mp4\` (the run's own video)" -- render rv --video video.mp4
+row "render: \`--video ../x.mp4\` (outside the folder)" -- render rv --video ../x.mp4
+printf 'x' > "$w/afile"
+row "\`--out\` under a file" -- run ty.toml --out afile/sub
+row "\`--out\` in /proc" -- run ty.toml --out /proc/trayseg_out
+row "sweep: a grid value that is not a number" -- sweep ty.toml --grid species.small.area_fraction=0.2,abc --out sw
+row "stability: \`--only\` matching no case" -- stability --only nosuchcase --out st
+row "render: \`--stride 0\`" -- render rv --stride 0
