@@ -244,10 +244,8 @@ int main(int argc, char** argv) {
     try {
       // The [video] keys of the run's resolved scenario; its init.file may have moved.
       trayseg::check_render_video_name(render.video);
-      const std::string scenario_file = render_dir + "/scenario.toml";
-      if (!std::filesystem::is_regular_file(scenario_file))
-        throw trayseg::RenderInputError(scenario_file + ": no such file (a run folder of `trayseg run` holds it)");
-      const trayseg::Scenario s = trayseg::load_scenario(scenario_file, {}, nullptr, /*check_files=*/false);
+      const trayseg::Scenario s =
+          trayseg::load_scenario(trayseg::run_folder_scenario(render_dir), {}, nullptr, /*check_files=*/false);
       render.frame = trayseg::render_options(s);
       render.fps = render_fps > 0 ? render_fps : s.video_fps;
       const auto r = trayseg::render_run_folder(render_dir, render);

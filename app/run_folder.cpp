@@ -16,6 +16,13 @@ namespace trayseg {
 
 namespace fs = std::filesystem;
 
+std::string run_folder_scenario(const std::string& dir) {
+  const fs::path sc = fs::path(dir) / "scenario.toml";
+  if (!fs::is_regular_file(sc))
+    throw RenderInputError(sc.string() + ": no such file (a run folder of `trayseg run` holds it)");
+  return sc.string();
+}
+
 namespace {
 
 struct RunInfo {
@@ -25,9 +32,7 @@ struct RunInfo {
 };
 
 RunInfo read_run_info(const fs::path& dir) {
-  const fs::path sc = dir / "scenario.toml";
-  if (!fs::is_regular_file(sc))
-    throw RenderInputError(sc.string() + ": no such file (a run folder holds scenario.toml)");
+  const fs::path sc = run_folder_scenario(dir.string());
   toml::table t;
   try {
     t = toml::parse_file(sc.string());

@@ -34,6 +34,10 @@ struct RenderInputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// DIR/scenario.toml, the resolved scenario of a run folder; throws
+// RenderInputError when there is none.
+std::string run_folder_scenario(const std::string& dir);
+
 // The name `trayseg render --video` may write inside the run folder: a plain
 // file name (no folder part) ending in .mp4, and not one of the run's own
 // videos (video.mp4, video_part<k>.mp4), which a render must never replace.

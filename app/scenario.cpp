@@ -158,7 +158,6 @@ std::string table_prefix(const std::string& path) {
   return dot == std::string::npos ? "" : path.substr(0, dot + 1);
 }
 
-// Shortest decimal text that reads back as exactly v, valid as TOML.
 // "4e+01" -> "4e1", "6e-06" -> "6e-6" (TOML and strtod read both).
 std::string tidy_exponent(std::string s) {
   const std::size_t e = s.find('e');
@@ -173,8 +172,8 @@ std::string tidy_exponent(std::string s) {
   return s.substr(0, e + 1) + sign + s.substr(i);
 }
 
-// The shortest text that reads back as v exactly, in plain digits from 1e-4
-// to 1e15 ("40.0", not "4e+01") and with a tidy exponent beyond.
+// The shortest text that reads back as v exactly, valid as TOML: in plain
+// digits from 1e-4 to 1e15 ("40.0", not "4e+01"), with a tidy exponent beyond.
 std::string format_real(double v) {
   char buf[64];
   int prec = 1;
@@ -366,7 +365,7 @@ void check_species(const Scenario& s, const SpeciesSpec& sp, const std::string& 
 }
 
 void check_consistency(const Scenario& s, std::vector<std::string>* warnings, bool check_files) {
-  const std::string& w = s.source;
+  const std::string w = s.where();  // the values may be the file's or the overrides'
   check_species(s, s.big, "big", w);
   check_species(s, s.small, "small", w);
   if (s.init_kind == "file") {
@@ -571,10 +570,7 @@ Scenario parse_scenario(const std::string& text, const std::string& name,
   try {
     check_consistency(s, warnings, check_files);
   } catch (const ScenarioError& e) {
-    // The message starts with the file's name; the values may be the --set ones.
-    std::string msg = e.what();
-    if (msg.rfind(name + ":", 0) == 0) msg.insert(name.size(), s.with_overrides);
-    throw ScenarioCombinationError(msg);
+    throw ScenarioCombinationError(e.what());
   }
   return s;
 }

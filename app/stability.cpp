@@ -368,7 +368,7 @@ int stability_command(const Options& o) {
     const std::vector<Case> all = cases();
     for (std::string part; std::getline(ss, part, ',');) {
       bool any = false;
-      for (const auto& c : all) any = any || (!part.empty() && c.name.find(part) != std::string::npos);
+      for (const auto& c : all) any = any || (!part.empty() && selected(part, c.name));
       if (!any) {
         std::cerr << "error: --only '" << o.only << "': '" << part << "' is in no case's name; the cases are:";
         for (const auto& c : all) std::cerr << " " << c.name;
