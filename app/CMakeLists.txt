@@ -1,25 +1,25 @@
-# Scenario files, initial states, outputs and the command line.
+# Scenario and run-folder files (io/), initial states (setup/), the run
+# driver (driver/), the studies (studies/) and the command line (cli/).
 add_library(trayseg_app STATIC
-  accuracy.cpp
-  lammps_peer.cpp
-  analyze.cpp
-  bench.cpp
-  checkpoint.cpp
-  compare.cpp
-  depletion.cpp
-  dump.cpp
-  guard.cpp
-  export_lammps.cpp
-  initial_state.cpp
-  plot.cpp
-  run.cpp
-  run_folder.cpp
-  scenario.cpp
-  stability.cpp
-  sweep.cpp
+  driver/guard.cpp
+  driver/run.cpp
+  io/checkpoint.cpp
+  io/dump.cpp
+  io/run_folder.cpp
+  io/scenario.cpp
+  setup/initial_state.cpp
+  studies/accuracy.cpp
+  studies/analyze.cpp
+  studies/bench.cpp
+  studies/compare.cpp
+  studies/depletion.cpp
+  studies/export_lammps.cpp
+  studies/lammps_peer.cpp
+  studies/stability.cpp
+  studies/sweep.cpp
 )
-target_include_directories(trayseg_app PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# Checkpoints record the version that wrote them (app/checkpoint.cpp).
+target_include_directories(trayseg_app PUBLIC ${PROJECT_SOURCE_DIR})
+# Checkpoints record the version that wrote them (app/io/checkpoint.cpp).
 target_compile_definitions(trayseg_app PRIVATE TRAYSEG_VERSION="${PROJECT_VERSION}")
 target_link_libraries(trayseg_app PUBLIC
   trayseg_physics
@@ -32,7 +32,7 @@ target_link_libraries(trayseg_app PUBLIC
   CLI11::CLI11
 )
 
-add_executable(trayseg main.cpp)
+add_executable(trayseg cli/main.cpp)
 target_link_libraries(trayseg PRIVATE trayseg_app)
 # The binary at the top of the build folder: build/trayseg.
 set_target_properties(trayseg PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,10 +1,11 @@
-# The physics: contact law, tray bath, neighbour list, packing, backends.
+# The physics: the model and its force laws (model/), the backends
+# (reference/, box2d/), initial packings (setup/) and the measures (analysis/).
 add_library(trayseg_physics STATIC
-  analysis.cpp
-  box2d_backend.cpp
-  neighbor_list.cpp
-  packing.cpp
-  reference_backend.cpp
+  analysis/analysis.cpp
+  box2d/box2d_backend.cpp
+  reference/neighbor_list.cpp
+  reference/reference_backend.cpp
+  setup/packing.cpp
 )
-target_include_directories(trayseg_physics PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
+target_include_directories(trayseg_physics PUBLIC ${PROJECT_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
 target_link_libraries(trayseg_physics PUBLIC Threads::Threads box2d::box2d)

@@ -2,8 +2,8 @@
 // initial state, advance, read the state, hold discs fixed.
 #pragma once
 
-#include "contact_law.hpp"
-#include "tray_bath.hpp"
+#include "physics/model/contact_law.hpp"
+#include "physics/model/tray_bath.hpp"
 
 #include <algorithm>
 #include <array>

@@ -1,7 +1,8 @@
-# Offscreen rendering with OpenCV: frames and mp4 video.
+# All drawing: frames and mp4 video with OpenCV, plots with gnuplot.
 add_library(trayseg_render STATIC
+  plot.cpp
   renderer.cpp
   video.cpp
 )
-target_include_directories(trayseg_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(trayseg_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(trayseg_render PUBLIC trayseg_physics ${OpenCV_LIBS})

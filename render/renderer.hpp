@@ -20,7 +20,7 @@
 // double) renders to the same bits as the state it was written from.
 #pragma once
 
-#include "backend.hpp"
+#include "physics/backend.hpp"
 
 #include <opencv2/core.hpp>
 

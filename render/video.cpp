@@ -1,4 +1,4 @@
-#include "video.hpp"
+#include "render/video.hpp"
 
 #include <stdexcept>
 

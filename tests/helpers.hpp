@@ -2,9 +2,9 @@
 // parts a test isolates, and small hand-made states.
 #pragma once
 
-#include "accuracy.hpp"
-#include "backend.hpp"
-#include "observables.hpp"
+#include "app/studies/accuracy.hpp"
+#include "physics/backend.hpp"
+#include "physics/analysis/observables.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -81,7 +81,7 @@ struct EnergyMoments {
 };
 
 // Least-squares fit of a sin(wt) + b cos(wt) + c: amplitude and lag behind
-// sin(w t) (rad); the one `trayseg accuracy` uses (app/accuracy.hpp).
+// sin(w t) (rad); the one `trayseg accuracy` uses (app/studies/accuracy.hpp).
 using Fit = trayseg::accuracy::Sinusoid;
 using trayseg::accuracy::fit_sinusoid;
 

@@ -1,7 +1,7 @@
 // `trayseg accuracy` (issue 6): the error measures on cases with known
 // answers, the Pareto front, the recommendation rule, and a smoke run of the
 // command on a tiny ladder.
-#include "accuracy.hpp"
+#include "app/studies/accuracy.hpp"
 #include "helpers.hpp"
 
 #include <gtest/gtest.h>

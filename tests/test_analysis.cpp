@@ -1,12 +1,12 @@
-// Analysis measures (physics/analysis.hpp) on states whose answer is known:
+// Analysis measures (physics/analysis/analysis.hpp) on states whose answer is known:
 // hand-made stripes, shuffled labels, an ideal gas, layers; the neighbour
 // search against brute force, across the periodic seam.
-#include "analysis.hpp"
-#include "analyze.hpp"
-#include "dump.hpp"
+#include "physics/analysis/analysis.hpp"
+#include "app/studies/analyze.hpp"
+#include "app/io/dump.hpp"
 #include "helpers.hpp"
-#include "initial_state.hpp"
-#include "scenario.hpp"
+#include "app/setup/initial_state.hpp"
+#include "app/io/scenario.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

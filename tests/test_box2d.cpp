@@ -3,11 +3,11 @@
 // and one place where it must differ from the spring-dashpot reference.
 // Every suite name starts with Box2D so that --gtest_filter='*Box2D*' runs
 // exactly these.
-#include "box2d_backend.hpp"
+#include "physics/box2d/box2d_backend.hpp"
 #include "helpers.hpp"
-#include "initial_state.hpp"
-#include "neighbor_list.hpp"
-#include "scenario.hpp"
+#include "app/setup/initial_state.hpp"
+#include "physics/reference/neighbor_list.hpp"
+#include "app/io/scenario.hpp"
 
 #include <gtest/gtest.h>
 

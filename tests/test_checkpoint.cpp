@@ -1,12 +1,12 @@
 // Checkpoints (issue 8), in process: the file format and its refusals, the
 // atomic write, the Box2D backend's save/restore (what it restores exactly
 // and what differs), and the failure guard.
-#include "box2d_backend.hpp"
-#include "checkpoint.hpp"
-#include "guard.hpp"
+#include "physics/box2d/box2d_backend.hpp"
+#include "app/io/checkpoint.hpp"
+#include "app/driver/guard.hpp"
 #include "helpers.hpp"
-#include "initial_state.hpp"
-#include "run.hpp"
+#include "app/setup/initial_state.hpp"
+#include "app/driver/run.hpp"
 
 #include <gtest/gtest.h>
 

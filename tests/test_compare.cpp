@@ -2,13 +2,13 @@
 // columns and rows; at t = 0 both backends hold the shared initial state; the
 // per-disc difference grows and stays finite; the videos are H.264; bad input
 // is refused (exit 2) before any folder exists.
-#include "analysis.hpp"
-#include "box2d_backend.hpp"
-#include "compare.hpp"
+#include "physics/analysis/analysis.hpp"
+#include "physics/box2d/box2d_backend.hpp"
+#include "app/studies/compare.hpp"
 #include "helpers.hpp"
-#include "initial_state.hpp"
-#include "run.hpp"
-#include "scenario.hpp"
+#include "app/setup/initial_state.hpp"
+#include "app/driver/run.hpp"
+#include "app/io/scenario.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

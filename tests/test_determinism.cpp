@@ -1,10 +1,10 @@
 // The same scenario and seed give the same bits on 1, 2 and 3 threads (993
 // discs: two threads own about 497 and 496 of them).
-#include "tick_histogram.hpp"
+#include "physics/reference/tick_histogram.hpp"
 #include "helpers.hpp"
-#include "initial_state.hpp"
-#include "parallel.hpp"
-#include "run.hpp"
+#include "app/setup/initial_state.hpp"
+#include "app/util/parallel.hpp"
+#include "app/driver/run.hpp"
 
 #include <gtest/gtest.h>
 

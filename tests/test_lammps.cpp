@@ -13,16 +13,16 @@
 //     against the reference within 3 standard errors (seed-to-seed spread of
 //     the reference);
 //   - what LAMMPS cannot run faithfully is refused (exit 2, key named);
-//   - the peer row of `trayseg accuracy` (app/lammps_peer.hpp) measures the
+//   - the peer row of `trayseg accuracy` (app/studies/lammps_peer.hpp) measures the
 //     deterministic cases as the reference does, and its cost and ensemble
 //     runs give finite, stable results.
 // Without `lmp` the tests that need it FAIL (CI installs it in .ci/setup).
-#include "dump.hpp"
-#include "export_lammps.hpp"
+#include "app/io/dump.hpp"
+#include "app/studies/export_lammps.hpp"
 #include "helpers.hpp"
-#include "initial_state.hpp"
-#include "lammps_peer.hpp"
-#include "scenario.hpp"
+#include "app/setup/initial_state.hpp"
+#include "app/studies/lammps_peer.hpp"
+#include "app/io/scenario.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,13 +1,13 @@
 // Initial states: overlap-free up to total area fraction ~0.86 (0.88 only as a
-// compressed start, see physics/packing.hpp), reproducible from the seed,
+// compressed start, see physics/setup/packing.hpp), reproducible from the seed,
 // with the right counts and (for "layers") the right halves.
 // Mixed states must stay mixed on the scale of the tray, also where the big
-// discs crystallise (above 0.84, see physics/packing.hpp).
-#include "dump.hpp"
-#include "initial_state.hpp"
-#include "neighbor_list.hpp"
-#include "observables.hpp"
-#include "packing.hpp"
+// discs crystallise (above 0.84, see physics/setup/packing.hpp).
+#include "app/io/dump.hpp"
+#include "app/setup/initial_state.hpp"
+#include "physics/reference/neighbor_list.hpp"
+#include "physics/analysis/observables.hpp"
+#include "physics/setup/packing.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Reliability of `trayseg run` and `trayseg resume` (issue 8), through the
 // binary: signals, checkpoints and resume, a killed run, refused
 // checkpoints, the failure guard.
-#include "checkpoint.hpp"
+#include "app/io/checkpoint.hpp"
 #include "helpers.hpp"
 
 #include <gtest/gtest.h>

@@ -2,13 +2,13 @@
 // are and the floor elsewhere, discs across the periodic seam on both sides,
 // the ruler moving with x_tray(t); videos are H.264 with the frames asked for;
 // a frame rendered from a dump equals the frame rendered from the live state.
-#include "dump.hpp"
+#include "app/io/dump.hpp"
 #include "helpers.hpp"
-#include "initial_state.hpp"
-#include "renderer.hpp"
-#include "run_folder.hpp"
-#include "scenario.hpp"
-#include "video.hpp"
+#include "app/setup/initial_state.hpp"
+#include "render/renderer.hpp"
+#include "app/io/run_folder.hpp"
+#include "app/io/scenario.hpp"
+#include "render/video.hpp"
 
 #include <gtest/gtest.h>
 #include <opencv2/core/utility.hpp>

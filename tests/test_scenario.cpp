@@ -1,7 +1,7 @@
 // Scenario files: every bad input is refused with a message that names the
 // key and what is allowed; the command line exits 2 and writes nothing.
-#include "initial_state.hpp"
-#include "scenario.hpp"
+#include "app/setup/initial_state.hpp"
+#include "app/io/scenario.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // The scene commands: `trayseg depletion` (Fig. 2) and `trayseg sweep`
 // (Fig. 1), on small inputs, through the binary.
-#include "depletion.hpp"
-#include "scenario.hpp"
+#include "app/studies/depletion.hpp"
+#include "app/io/scenario.hpp"
 
 #include <gtest/gtest.h>
 

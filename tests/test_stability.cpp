@@ -1,10 +1,10 @@
 // `trayseg stability` (issue 6): the hard cases that fit in CI, each on the
 // backends it lists, shortened 5x (--quick). Every row must meet its case's
-// expectation (app/stability.cpp), and the failures that are expected must
+// expectation (app/studies/stability.cpp), and the failures that are expected must
 // come with the guard's or the scenario check's message. The dense and
 // glassy cases (tens of seconds each) are left to the report; the glass
 // state itself is tested in test_packing.cpp.
-#include "stability.hpp"
+#include "app/studies/stability.hpp"
 
 #include <gtest/gtest.h>
 

@@ -10,18 +10,18 @@ endif()
 
 set(fuzz_flags -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1)
 add_library(trayseg_fuzz_lib STATIC
-  ${PROJECT_SOURCE_DIR}/app/scenario.cpp
-  ${PROJECT_SOURCE_DIR}/app/dump.cpp
-  ${PROJECT_SOURCE_DIR}/app/checkpoint.cpp
-  ${PROJECT_SOURCE_DIR}/app/guard.cpp
-  ${PROJECT_SOURCE_DIR}/physics/box2d_backend.cpp
-  ${PROJECT_SOURCE_DIR}/physics/reference_backend.cpp
-  ${PROJECT_SOURCE_DIR}/physics/neighbor_list.cpp
+  ${PROJECT_SOURCE_DIR}/app/io/scenario.cpp
+  ${PROJECT_SOURCE_DIR}/app/io/dump.cpp
+  ${PROJECT_SOURCE_DIR}/app/io/checkpoint.cpp
+  ${PROJECT_SOURCE_DIR}/app/driver/guard.cpp
+  ${PROJECT_SOURCE_DIR}/physics/box2d/box2d_backend.cpp
+  ${PROJECT_SOURCE_DIR}/physics/reference/reference_backend.cpp
+  ${PROJECT_SOURCE_DIR}/physics/reference/neighbor_list.cpp
 )
 target_compile_options(trayseg_fuzz_lib PUBLIC ${fuzz_flags})
 target_compile_definitions(trayseg_fuzz_lib PRIVATE TRAYSEG_VERSION="${PROJECT_VERSION}")
 target_include_directories(trayseg_fuzz_lib PUBLIC
-  ${PROJECT_SOURCE_DIR}/app ${PROJECT_SOURCE_DIR}/physics ${RANDOM123_INCLUDE_DIR})
+  ${PROJECT_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
 target_link_libraries(trayseg_fuzz_lib PUBLIC tomlplusplus::tomlplusplus box2d::box2d Threads::Threads)
 target_link_options(trayseg_fuzz_lib PUBLIC -fsanitize=address,undefined)
 

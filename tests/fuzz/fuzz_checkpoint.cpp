@@ -1,4 +1,4 @@
-// libFuzzer target: the checkpoint reader (app/checkpoint.cpp) and the
+// libFuzzer target: the checkpoint reader (app/io/checkpoint.cpp) and the
 // backends' restore() (physics/*_backend.cpp).
 //
 // Input: the bytes of a checkpoint file. Files with the right magic get
@@ -9,9 +9,9 @@
 // Oracles: a refusal is a CheckpointError naming the file (decode) or a
 // std::runtime_error (restore); after a restore that is accepted, ten steps
 // run without a crash. Anything else is a finding.
-#include "box2d_backend.hpp"
-#include "checkpoint.hpp"
-#include "guard.hpp"
+#include "physics/box2d/box2d_backend.hpp"
+#include "app/io/checkpoint.hpp"
+#include "app/driver/guard.hpp"
 
 #include <cstdint>
 #include <cstdio>

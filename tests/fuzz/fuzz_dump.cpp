@@ -1,11 +1,11 @@
-// libFuzzer target: the dump reader (app/dump.cpp, read_dump).
+// libFuzzer target: the dump reader (app/io/dump.cpp, read_dump).
 //
 // Input: the bytes of a dump file, written to a private temporary file.
 // Oracles: (1) a refusal is a std::runtime_error whose message begins with
 // the file's path; any other exception, crash, hang or runaway allocation is
 // a finding. (2) Every frame that is accepted, written again with
 // write_dump_frame, reads back with the same numbers.
-#include "dump.hpp"
+#include "app/io/dump.hpp"
 
 #include <unistd.h>
 

@@ -1,4 +1,4 @@
-// libFuzzer target: the scenario parser (app/scenario.cpp).
+// libFuzzer target: the scenario parser (app/io/scenario.cpp).
 //
 // Input: TOML text. Leading lines "#set key=value" (TOML comments) are also
 // passed as --set overrides, so that the override path is fuzzed too.
@@ -6,7 +6,7 @@
 // (the file "fuzz.toml" or the "--set ..." item) and says more than that;
 // any other exception, crash or hang is a finding. (2) An accepted scenario
 // writes a resolved TOML that parses again to the same resolved TOML.
-#include "scenario.hpp"
+#include "app/io/scenario.hpp"
 
 #include <cstdint>
 #include <cstdio>

@@ -1,0 +1,285 @@
+// `trayseg accuracy` (issue 6): what each backend setting costs in time and
+// in accuracy, against a converged reference run. docs/accuracy.md explains
+// how to read the report.
+//
+// Every setting (backend, dt, and for Box2D velocity iterations and
+// sub-steps) is measured three ways:
+//   cost: particle-steps per second and wall seconds per simulated second on
+//     the scenario (scenarios/stripes.toml, 993 discs), one thread, all
+//     settings timed in the same process one after the other;
+//   deterministic observables (no drive or noise unless stated): the free
+//     disc on the driven tray (velocity and displacement amplitude and lag
+//     of both species), head-on restitution and contact time for big-big,
+//     big-small, small-small, big-wall and small-wall at 0.1..200 cm/s, and
+//     two three-disc chains (a disc hitting two touching discs in a line);
+//   statistical observables on the scenario: an ensemble of seeds, each run
+//     from its own packed state, averaged over [equilibrate, duration]: kT
+//     per species, wall pressure, g(r) of the big discs;
+//   segregation (only at the settings asked for, --segregation): the order
+//     parameter and the stripe count m* after a fixed time (100 s), over an
+//     ensemble of seeds.
+// Errors are taken against the converged reference: the reference backend
+// at the smallest dt of its ladder (1.5e-6 s by default; its difference to
+// the next rung, 3e-6 s, is reported to show that it is converged). The
+// segregation errors are taken against the first --segregation setting
+// instead: 100 s runs at the converged reference's dt would cost hours each.
+#pragma once
+
+#include "physics/analysis/analysis.hpp"
+#include "physics/backend.hpp"
+#include "physics/box2d/box2d_backend.hpp"
+
+#include <array>
+#include <filesystem>
+#include <limits>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace trayseg::accuracy {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// One backend setting. backend: "reference", "box2d" or "lammps" (run as
+// exported decks by app/studies/lammps_peer.hpp).
+struct Setting {
+  std::string backend;
+  double dt = 0;                 // model time step (s)
+  int velocity_iterations = 0;   // Box2D solver iterations per Step (1); 0 = not Box2D
+  int substeps = 0;              // Box2D b2World::Step calls per dt (1); 0 = not Box2D
+  std::string label() const;     // "reference dt=6e-06", "box2d dt=0.001 it=8 sub=1"
+  bool operator==(const Setting& o) const {
+    return backend == o.backend && dt == o.dt && velocity_iterations == o.velocity_iterations && substeps == o.substeps;
+  }
+};
+
+// A backend for a setting, from a model whose dt is replaced by setting.dt.
+// Throws std::invalid_argument for a backend this function cannot make.
+std::unique_ptr<Backend> make_setting_backend(const Setting& s, Model m, const DiscState& init);
+
+// ---- deterministic observables ------------------------------------------
+
+// The isolated set-ups use the paper's nominal diameters: 1 cm (big), 0.7 cm (small).
+double case_diameter(int species);
+// Appends a disc of `species` (case_diameter) at (x, y) cm with velocity (vx, vy) cm/s.
+void push_case_disc(DiscState& d, int species, double x, double y, double vx, double vy);
+
+// A head-on collision: species a against species b (b = -1: the wall y = 0)
+// at relative impact speed v (cm/s).
+struct CollisionCase {
+  int a = 0, b = 0;
+  double speed = 0;  // cm/s
+  std::string name() const;  // "big-small@10"
+};
+std::vector<CollisionCase> collision_cases();  // 5 pair types x {0.1, 1, 10, 100, 200} cm/s
+
+struct Collision {
+  double e = kNaN;   // restitution from the velocities after the contact (1)
+  double tc = kNaN;  // contact time from the overlap zero crossings, interpolated (s); 0 if the
+                     // velocities reverse without any overlap (impulse solvers); NaN if no separation
+};
+// Drag, drive and noise off; surfaces 0.01 cm apart at the start.
+Collision measure_collision(const Setting& s, const CollisionCase& c);
+
+struct FreeDisc {
+  double v_amp = kNaN, v_lag = kNaN;  // velocity amplitude (cm/s), lag behind v_tray (rad)
+  double x_amp = kNaN, x_lag = kNaN;  // displacement amplitude (cm), lag of x behind -cos(w t) (rad)
+};
+// One disc of `species` on the driven tray (no noise), started on its steady
+// trajectory (eq. 5), fitted over `periods` drive periods with samples every
+// step up to 400 per period.
+FreeDisc measure_free_disc(const Setting& s, int species, int periods = 4);
+
+// A disc of `species` (D fixed: 1 or 0.7 cm) at 10 cm/s hitting two touching
+// discs of the same species in a line along x; returns the three final x
+// velocities in units of the impact speed (striker first).
+struct ChainCase {
+  int species = 0;
+  std::string name() const;  // "chain-big"
+};
+std::vector<ChainCase> chain_cases();  // big and small
+std::array<double, 3> measure_chain(const Setting& s, const ChainCase& c);
+
+// Least-squares fit of y = a sin(w t) + b cos(w t) + c: amplitude sqrt(a^2 +
+// b^2) and lag phi with y - c = A sin(w t - phi).
+struct Sinusoid {
+  double amplitude = 0, lag = 0;  // (unit of y), (rad)
+};
+Sinusoid fit_sinusoid(const std::vector<double>& t, const std::vector<double>& y, double w);
+
+struct Deterministic {
+  std::array<FreeDisc, kSpeciesCount> free{};   // [0] big, [1] small
+  std::vector<Collision> collisions;            // in collision_cases() order
+  std::vector<std::array<double, 3>> chains;    // in chain_cases() order
+};
+Deterministic measure_deterministic(const Setting& s);
+
+// ---- statistical observables ---------------------------------------------
+
+struct StatOptions {
+  int seeds = 4;              // ensemble size (runs, seeds 1..seeds) (1)
+  double duration = 1.5;      // simulated time of each run (s)
+  double equilibrate = 0.5;   // start of the averaging window (s)
+  double sample_interval = 0.05;  // time between kT and g(r) samples (s)
+};
+
+// One run's time averages.
+struct StatRun {
+  std::array<double, kSpeciesCount> kT{};  // species_kinetics().kT averaged over samples (erg)
+  double pressure = kNaN;     // (wall_force_bottom + wall_force_top) / (2 Lx), time-averaged (dyn/cm)
+  PairCorrelation gr;         // big-disc g(r) summed over samples
+  bool ok = true;             // state stayed finite and inside the tray (guard.hpp check_state)
+  std::string failure;        // why not
+};
+StatRun measure_stat_run(const Setting& s, const Model& scene, const DiscState& init,
+                         const StatOptions& o);
+
+// Ensemble mean and standard error over the runs (only runs that are ok).
+struct Statistical {
+  int runs = 0;                                // ok runs
+  int failed = 0;                              // runs that were not ok
+  std::array<double, kSpeciesCount> kT{}, kT_se{};  // erg
+  double pressure = kNaN, pressure_se = kNaN;  // dyn/cm
+  std::vector<double> r, g, g_se;              // big-disc g(r): bin centres (cm), mean, standard error over runs
+};
+Statistical ensemble(const std::vector<StatRun>& runs);
+
+// ---- segregation after a fixed time ------------------------------------------
+
+struct SegregationStage {
+  std::vector<std::string> settings;  // parse_setting specs; empty: the stage is off; the first is the baseline
+  int seeds = 8;                      // ensemble size (runs) (1)
+  int first_seed = 1;                 // seeds first_seed .. first_seed + seeds - 1 (1)
+  double duration = 100.0;            // simulated time of each run, measured at its end (s)
+};
+
+// "reference:6e-6", "box2d:1e-3:8:1" (dt in s, velocity iterations, sub-steps).
+// Throws std::invalid_argument naming what is allowed.
+Setting parse_setting(const std::string& spec);
+
+// One run's end state: segregation_order().order and stripe_pattern().m_star
+// (the definitions of trayseg sweep's ensemble.csv).
+struct SegregationRun {
+  double order = kNaN;  // (1)
+  int m_star = 0;       // stripe pairs along x (1)
+  double wall_s = kNaN;  // wall time of the run (s)
+  bool ok = true;       // state stayed finite and inside the tray
+  std::string failure;  // why not
+};
+// `init` is the seed's packed state and scene.seed keys the noise.
+SegregationRun measure_segregation_run(const Setting& s, const Model& scene, const DiscState& init, double duration);
+
+struct SegregationEnsemble {
+  int runs = 0, failed = 0;                  // ok runs, runs that were not ok
+  double order = kNaN, order_se = kNaN;      // mean and standard error over the ok runs (1)
+  double m_star = kNaN, m_star_se = kNaN;    // (stripe pairs)
+  double wall_s = kNaN;                      // mean wall time of the ok runs (s)
+};
+SegregationEnsemble segregation_ensemble(const std::vector<SegregationRun>& runs);
+
+// ---- cost -----------------------------------------------------------------
+
+struct Cost {
+  double particle_steps_per_s = kNaN;  // moving discs x steps / wall s (1/s)
+  double wall_per_sim_s = kNaN;        // wall seconds per simulated second (1)
+  bool stable = true;                  // the timed run stayed finite and inside
+};
+// Times `setting` from `warm` (a state past its first contacts) for about
+// `seconds` of wall time, one thread.
+Cost measure_cost(const Setting& s, const Model& scene, const DiscState& warm, double seconds);
+
+// ---- errors, rows, Pareto front ----------------------------------------------
+
+// The observables of the report, in this order. Their errors are:
+//   free_amplitude: max over both species and v, x of |A - A_ref| / A_ref (1)
+//   free_phase:     max over both species and v, x of |lag - lag_ref| (rad)
+//   restitution:    max over collision_cases of |e - e_ref| / e_ref (1)
+//   contact_time:   max over collision_cases of |t_c - t_c,ref| / t_c,ref (1)
+//   chain:          max over chains and discs of |v - v_ref| / v_impact (1)
+//   kT_big, kT_small, wall_pressure: |mean - mean_ref| / mean_ref (1),
+//                   error bar sqrt(se^2 + se_ref^2) / mean_ref
+//   gr_distance:    sqrt(sum (g - g_ref)^2 / sum g_ref^2) over the bins (1),
+//                   error bar: the same with g - g_ref replaced by the
+//                   combined standard error (the distance noise alone gives)
+//   segregation_order: |mean - mean_base| of the order parameter (1), and
+//   stripe_count:   |mean - mean_base| of m* (stripe pairs), both against the
+//                   segregation baseline, error bar sqrt(se^2 + se_base^2)
+enum Observable { kFreeAmplitude, kFreePhase, kRestitution, kContactTime, kChain, kKTBig, kKTSmall,
+                  kWallPressure, kGrDistance, kSegregationOrder, kStripeCount, kObservableCount };
+const char* observable_name(int o);
+// True for the observables measured only at chosen settings (segregation):
+// recommend() judges them only where they were measured.
+bool measured_at_chosen_settings(int o);
+// Tolerances of the recommendation, per observable (same units as the error).
+std::array<double, kObservableCount> default_tolerances();
+
+// One setting's measured values, the input of make_row; stat may be absent.
+struct Measurement {
+  Setting setting;
+  Cost cost;
+  Deterministic det;
+  std::optional<Statistical> stat;
+  std::optional<SegregationEnsemble> seg;
+};
+
+struct AccuracyRow {
+  Setting setting;
+  Cost cost;
+  std::array<double, kObservableCount> error{};      // NaN: not measured
+  std::array<double, kObservableCount> error_bar{};  // 0 for deterministic observables
+  std::array<bool, kObservableCount> pareto{};       // on its backend's Pareto front for this observable
+};
+
+// Errors of `m` against the converged reference `ref`, for any backend, and
+// its segregation errors against `seg_base` (the first --segregation
+// setting) where both were measured.
+AccuracyRow make_row(const Measurement& m, const Measurement& ref, const Measurement* seg_base = nullptr);
+
+// Pareto front of (cost, error) points, lower is better in both: true for
+// the points no other point dominates (cost' <= cost and error' <= error,
+// one of them strictly). Points with a NaN coordinate are never on it.
+std::vector<bool> pareto_front(const std::vector<std::pair<double, double>>& cost_error);
+
+// Marks AccuracyRow::pareto per backend and observable, cost = wall_per_sim_s.
+void mark_pareto(std::vector<AccuracyRow>& rows);
+
+// The cheapest stable row of `backend` whose every measured error is below
+// its tolerance; if none, the cheapest among those failing the fewest
+// observables (failed lists them). Observables that no row of the backend
+// measured are not judged, and those measured_at_chosen_settings only in
+// the rows that have them. Returns -1 if the backend has no row.
+struct Recommendation {
+  int row = -1;
+  std::vector<int> failed;  // observables above tolerance or not measured
+};
+Recommendation recommend(const std::vector<AccuracyRow>& rows, const std::string& backend,
+                         const std::array<double, kObservableCount>& tol);
+
+// ---- the command ------------------------------------------------------------
+
+struct AccuracyOptions {
+  std::string scenario = "scenarios/stripes.toml";  // scene of the cost and statistical parts
+  std::string out;                                   // output folder ("" = runs/accuracy)
+  std::vector<std::string> overrides;                // key=value for the scenario
+  std::vector<double> reference_dt{1.5e-6, 3e-6, 6e-6, 1.2e-5, 2.5e-5, 5e-5, 1e-4, 2e-4, 4e-4};  // s; the smallest is the converged reference
+  std::vector<double> box2d_dt{1e-4, 2.5e-4, 5e-4, 1e-3, 2e-3, 4e-3};  // s
+  std::vector<int> box2d_iterations{2, 8};          // velocity iterations (1)
+  std::vector<int> box2d_substeps{1, 4};            // sub-steps per dt (1)
+  std::vector<double> lammps_dt{6e-6};              // s; LAMMPS peer rows (app/studies/lammps_peer.hpp)
+  bool lammps = true;          // false: no LAMMPS rows; true without `lmp` installed: a warning, no rows
+  double cost_seconds = 1.0;   // wall time of each cost measurement (s)
+  StatOptions stat;
+  bool statistical = true;     // false: skip the statistical part
+  SegregationStage segregation;  // off unless settings are given
+  int jobs = 2;                // measurements at once, one thread each (1)
+  bool force = false;          // write into a non-empty folder
+  bool progress = true;        // progress lines on stderr
+};
+
+// Writes speed_vs_error.csv, speed_vs_error.png (+ .gp), speed_vs_error.md,
+// measurements.csv and, with the segregation stage, segregation.csv (one
+// row per setting and seed) into the folder. Exit codes as app/driver/run.hpp.
+int accuracy_command(const AccuracyOptions& o);
+
+}  // namespace trayseg::accuracy

@@ -1,0 +1,287 @@
+#include "app/studies/bench.hpp"
+
+#include "physics/analysis/analysis.hpp"
+
+#include "app/setup/initial_state.hpp"
+#include "physics/analysis/observables.hpp"
+#include "app/driver/run.hpp"
+
+#include <immintrin.h>
+#include <pthread.h>
+#include <sched.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+
+namespace trayseg {
+namespace {
+
+// The cores this process may run on.
+std::vector<int> allowed_cores() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  std::vector<int> cores;
+  if (sched_getaffinity(0, sizeof set, &set) != 0) return cores;
+  for (int c = 0; c < CPU_SETSIZE; ++c)
+    if (CPU_ISSET(c, &set)) cores.push_back(c);
+  return cores;
+}
+
+// Runs f with the calling thread pinned to one core, then restores its mask
+// (before any OpenMP team exists that could inherit the pinned one).
+// Returns false if the core cannot be pinned.
+bool on_core(int core, const std::function<void()>& f) {
+  cpu_set_t old, one;
+  if (pthread_getaffinity_np(pthread_self(), sizeof old, &old) != 0) return false;
+  CPU_ZERO(&one);
+  CPU_SET(core, &one);
+  if (pthread_setaffinity_np(pthread_self(), sizeof one, &one) != 0) return false;
+  f();
+  pthread_setaffinity_np(pthread_self(), sizeof old, &old);
+  return true;
+}
+
+// What one cache line costs to go from core a to core b and back: two
+// threads pinned to a and b pass a counter back and forth through two
+// lines. Returns (time-stamp counter ticks, ns) per round trip; zeros if a
+// core cannot be pinned.
+std::pair<double, double> core_round_trip(int a, int b) {
+  constexpr int kTrips = 100000;
+  struct alignas(64) Line { std::atomic<int> v{0}; };
+  Line ping, pong;
+  std::atomic<bool> pinned{true};
+  std::thread echo([&] {
+    if (!on_core(b, [&] {
+          for (int i = 1; i <= kTrips; ++i) {
+            while (ping.v.load(std::memory_order_acquire) != i) _mm_pause();
+            pong.v.store(i, std::memory_order_release);
+          }
+        })) {
+      pinned = false;
+      pong.v.store(-1);
+    }
+  });
+  std::uint64_t ticks = 0;
+  double seconds = 0;
+  const std::function<void()> trips = [&] {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::uint64_t c0 = __rdtsc();
+    for (int i = 1; i <= kTrips && pinned; ++i) {
+      ping.v.store(i, std::memory_order_release);
+      while (pong.v.load(std::memory_order_acquire) != i && pinned) _mm_pause();
+    }
+    ticks = __rdtsc() - c0;
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  const bool here = on_core(a, trips);
+  if (!here) trips();  // unpinned, only so that the echo thread finishes
+  echo.join();
+  if (!here || !pinned) return {0, 0};
+  return {double(ticks) / kTrips, 1e9 * seconds / kTrips};
+}
+
+// Throughput of `copies` independent single-thread runs at once, copy k
+// pinned to cores[k]: each runs `make_run()`'s block of steps over and over
+// until `seconds` of wall time have passed since all of them started, and
+// only whole blocks inside that window count. Nothing is shared between
+// the copies, so no threaded code can beat their sum on this machine.
+double copies_at_once(const std::vector<int>& cores, int copies, double seconds,
+                      const std::function<std::function<std::uint64_t()>()>& make_run) {
+  using clock = std::chrono::steady_clock;
+  std::vector<double> work(std::size_t(copies), 0.0);
+  std::atomic<int> ready{0};
+  std::atomic<bool> go{false};
+  std::vector<std::thread> pool;
+  for (int k = 0; k < copies; ++k) {
+    pool.emplace_back([&, k] {
+      const std::function<void()> copy = [&, k] {
+        auto block = make_run();  // set up before the clock starts
+        ready.fetch_add(1);
+        while (!go.load()) std::this_thread::yield();
+        const auto t0 = clock::now();
+        double done = 0;
+        while (true) {
+          const double d = double(block());
+          if (std::chrono::duration<double>(clock::now() - t0).count() > seconds) break;
+          done += d;
+        }
+        work[std::size_t(k)] = done / seconds;
+      };
+      if (!on_core(cores[std::size_t(k)], copy)) copy();  // unpinned if the core cannot be pinned
+    });
+  }
+  while (ready.load() < copies) std::this_thread::yield();
+  go.store(true);
+  for (auto& t : pool) t.join();
+  double sum = 0;
+  for (double w : work) sum += w;
+  return sum;
+}
+
+}  // namespace
+
+int bench_command(const BenchOptions& o) {
+  using clock = std::chrono::steady_clock;
+  Scenario s;
+  DiscState init;
+  try {
+    s = load_scenario(o.scenario, o.overrides);
+    init = build_initial_state(s);
+  } catch (const ScenarioError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  const double n = double(init.size());
+  // Warm up past the first contacts: the mixture at rest has none.
+  DiscState warm;
+  {
+    auto b = make_backend(s, init, 1);
+    b->advance(std::uint64_t(0.2 / s.backend_dt()));
+    b->read_state(warm);
+  }
+  // Calibrate the number of steps from a short single-thread run.
+  std::uint64_t steps;
+  {
+    auto b = make_backend(s, warm, 1);
+    const auto t0 = clock::now();
+    b->advance(2000);
+    const double w = std::chrono::duration<double>(clock::now() - t0).count();
+    steps = std::max<std::uint64_t>(2000, std::uint64_t(2000 * o.seconds / w));
+  }
+  std::printf("bench: %s, backend %s, %zu discs, dt = %g s, %llu steps per measurement\n",
+              s.source.c_str(), s.backend.c_str(), init.size(), s.backend_dt(),
+              static_cast<unsigned long long>(steps));
+  // One measurement: particle-steps per second and the final state's hash.
+  std::map<int, std::vector<Backend::PhaseTime>> profile;  // of each thread count's first round
+  auto measure = [&](int threads, double& rate, std::uint64_t& h) {
+    auto b = make_backend(s, warm, threads);
+    const auto t0 = clock::now();
+    b->advance(steps);
+    const double w = std::chrono::duration<double>(clock::now() - t0).count();
+    DiscState end;
+    b->read_state(end);
+    h = state_hash(end);
+    rate = double(steps) * n / w;
+    if (!profile.count(threads)) profile[threads] = b->profile();
+    return w;
+  };
+  const int tmax = *std::max_element(o.threads.begin(), o.threads.end());
+  const std::vector<int> cores = o.per_core && tmax > 1 ? allowed_cores() : std::vector<int>{};
+  std::map<int, double> best, core_best, copies_best;
+  // Round by round (a round takes seconds; the machine's speed changes from
+  // minute to minute, so ratios within a round are steadier than ratios of bests).
+  std::map<int, std::vector<double>> round_rate, round_copies;
+  std::map<int, std::uint64_t> hash;
+  for (int r = 0; r < o.rounds; ++r) {
+    for (int t : o.threads) {
+      double rate;
+      const double w = measure(t, rate, hash[t]);
+      best[t] = std::max(best[t], rate);
+      round_rate[t].push_back(rate);
+      std::printf("  round %d  threads %d  %.3g particle-steps/s  %.2f s wall per simulated s  hash %016llx\n",
+                  r + 1, t, rate, w / (double(steps) * s.backend_dt()),
+                  static_cast<unsigned long long>(hash[t]));
+    }
+    for (int c : cores) {
+      double rate = 0;
+      std::uint64_t h = 0;
+      if (!on_core(c, [&] { measure(1, rate, h); })) continue;
+      core_best[c] = std::max(core_best[c], rate);
+      std::printf("  round %d  1 thread on core %d  %.3g particle-steps/s\n", r + 1, c, rate);
+    }
+    for (int t : o.threads) {
+      if (t < 2 || std::size_t(t) > cores.size()) continue;
+      const std::uint64_t block = std::max<std::uint64_t>(200, steps / 100);
+      const double rate = copies_at_once(cores, t, o.seconds, [&] {
+        auto b = std::shared_ptr<Backend>(make_backend(s, warm, 1));
+        return std::function<std::uint64_t()>([b, block, n] {
+          b->advance(block);
+          return std::uint64_t(double(block) * n);
+        });
+      });
+      copies_best[t] = std::max(copies_best[t], rate);
+      round_copies[t].push_back(rate);
+      std::printf("  round %d  %d independent single-thread copies at once, one per core  %.3g particle-steps/s in all\n",
+                  r + 1, t, rate);
+    }
+  }
+  const int t1 = o.threads.front();
+  bool same = true;
+  for (int t : o.threads) {
+    same = same && hash[t] == hash[t1];
+    std::printf("best: threads %d  %.3g particle-steps/s  (x%.2f of %d thread%s)\n", t, best[t],
+                best[t] / best[t1], t1, t1 == 1 ? "" : "s");
+  }
+  if (!core_best.empty()) {
+    // Ratios are to the fastest single thread seen (pinned or not), so that
+    // a round the scheduler put on the slower core cannot flatter them.
+    double one = best.count(1) ? best[1] : 0.0;
+    std::printf("cores:");
+    for (const auto& [c, v] : core_best) {
+      std::printf("  core %d %.3g", c, v);
+      one = std::max(one, v);
+    }
+    std::printf(" particle-steps/s (one thread pinned to each)\n");
+    for (int t : o.threads) {
+      if (!copies_best.count(t)) continue;
+      std::printf("threads %d: x%.2f of the fastest single thread (%.3g); %d independent copies at once "
+                  "do x%.2f, the most this machine allows; %.0f%% of that reached\n",
+                  t, best[t] / one, one, t, copies_best[t] / one, 100.0 * best[t] / copies_best[t]);
+    }
+  }
+  // Each round's ratios, and their median.
+  auto print_rounds = [](const std::string& what, const std::vector<double>& a, const std::vector<double>& b,
+                         bool percent) {
+    if (a.size() != b.size() || a.empty()) return;
+    auto text = [percent](double r) {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, percent ? "%.0f%%" : "x%.2f", percent ? 100.0 * r : r);
+      return std::string(buf);
+    };
+    std::vector<double> r;
+    std::printf("%s:", what.c_str());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      r.push_back(a[k] / b[k]);
+      std::printf(" %s", text(r.back()).c_str());
+    }
+    std::printf("  (median %s)\n", text(median(r)).c_str());
+  };
+  for (int t : o.threads) {
+    if (t == t1) continue;
+    const std::string name = "threads " + std::to_string(t);
+    print_rounds(name + " against threads " + std::to_string(t1) + " of the same round", round_rate[t],
+                 round_rate[t1], false);
+    if (round_copies.count(t))
+      print_rounds(name + " against " + std::to_string(t) + " copies at once of the same round", round_rate[t],
+                   round_copies[t], true);
+  }
+  for (const auto& [t, phases] : profile) {
+    if (phases.empty()) continue;
+    double all = 0;
+    for (const auto& p : phases) all += p.ticks_per_step;
+    std::printf("profile, threads %d (first round; time-stamp counter ticks per step, per thread):", t);
+    for (const auto& p : phases) {
+      std::printf("  %s %.0f (%.0f%%", p.phase.c_str(), p.ticks_per_step, 100.0 * p.ticks_per_step / all);
+      if (p.p99 > 0) std::printf("; a step's: median %.0f, 90%% %.0f, 99%% %.0f", p.median, p.p90, p.p99);
+      std::printf(")");
+    }
+    std::printf("\n");
+  }
+  if (cores.size() >= 2) {
+    const auto [ticks, ns] = core_round_trip(cores[0], cores[1]);
+    if (ticks > 0)
+      std::printf("one cache line from core %d to core %d and back: %.0f ticks (%.0f ns)\n", cores[0], cores[1], ticks, ns);
+  }
+  std::printf("final states %s across thread counts\n", same ? "bit-identical" : "DIFFER");
+  return same ? 0 : 1;
+}
+
+}  // namespace trayseg

@@ -1,0 +1,421 @@
+#include "app/studies/sweep.hpp"
+
+#include "physics/analysis/analysis.hpp"
+#include "app/io/dump.hpp"
+#include "physics/analysis/moments.hpp"
+#include "render/renderer.hpp"
+#include "app/driver/run.hpp"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <sstream>
+
+extern char** environ;
+
+namespace trayseg {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Axis {
+  std::string key;
+  std::vector<std::string> values;
+};
+
+struct Point {
+  std::vector<std::size_t> index;  // per axis
+  std::vector<std::string> sets;   // key=value of this point
+  std::string name;                // pNNN
+  std::string refused;             // why the scenario check refuses it ("" = accepted)
+};
+
+struct Classified {
+  std::string status;  // completed / failed / missing
+  std::string cls;     // M, LS, CS, G, or "" when not classified
+  double order = NAN, msd = NAN, sqrt3 = NAN, psi6 = NAN, wall = NAN, t_end = NAN;
+  double Sx = NAN, Sy = NAN, S_threshold = NAN;  // stripe_pattern peaks and significance threshold (1)
+  int m_star = 0;
+  std::string orientation = "none", structure = "none";
+  DiscState final_state;
+  Model model;
+  bool have_state = false;
+};
+
+Axis parse_axis(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size())
+    throw ScenarioError("--grid '" + text + "': expected key=v1,v2,... (for example species.small.area_fraction=0.1,0.2)");
+  Axis a;
+  a.key = text.substr(0, eq);
+  std::stringstream ss(text.substr(eq + 1));
+  for (std::string v; std::getline(ss, v, ',');) {
+    if (v.empty()) throw ScenarioError("--grid '" + text + "': empty value");
+    a.values.push_back(v);
+  }
+  return a;
+}
+
+// The grid's points, the first axis varying fastest: point i has index
+// (i / stride_k) mod n_k on axis k.
+std::vector<Point> make_points(const std::vector<Axis>& axes) {
+  std::size_t total = 1;
+  for (const Axis& a : axes) total *= a.values.size();
+  std::vector<Point> pts(total);
+  for (std::size_t i = 0; i < total; ++i) {
+    std::size_t rest = i;
+    for (const Axis& a : axes) {
+      const std::size_t v = rest % a.values.size();
+      rest /= a.values.size();
+      pts[i].index.push_back(v);
+      pts[i].sets.push_back(a.key + "=" + a.values[v]);
+    }
+    char buf[24];  // "p" + up to 20 digits
+    std::snprintf(buf, sizeof buf, "p%03zu", i);
+    pts[i].name = buf;
+  }
+  return pts;
+}
+
+std::string point_status(const fs::path& dir) {
+  std::ifstream f(dir / "summary.json");
+  if (!f) return "missing";
+  try {
+    const auto j = nlohmann::json::parse(f);
+    return j.value("status", std::string("unknown"));
+  } catch (const std::exception&) {
+    return "unreadable";
+  }
+}
+
+pid_t spawn_run(const std::string& exe, const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(exe.c_str()));
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, 1, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&fa, 1, 2);
+  pid_t pid = -1;
+  const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  return rc == 0 ? pid : -1;
+}
+
+Classified classify(const fs::path& dir, const SweepOptions& o) {
+  Classified c;
+  c.status = point_status(dir);
+  if (c.status != "completed") return c;
+  const Scenario s = load_scenario((dir / "scenario.toml").string(), {}, nullptr, /*check_files=*/false);
+  c.model = s.model();
+  {
+    std::ifstream f(dir / "summary.json");
+    const auto j = nlohmann::json::parse(f);
+    c.wall = j.value("wall_time", NAN);
+  }
+  const std::vector<DumpFrame> frames = read_dump((dir / "dump.lammpstrj").string());
+  if (frames.empty()) return c;
+  const DumpFrame& last = frames.back();
+  c.t_end = last.time;
+  c.final_state = last.discs;
+  c.have_state = true;
+  c.order = segregation_order(last.discs, s.Lx, s.Ly).order;
+  const StripePattern sp = stripe_pattern(big_structure_factor(last.discs, s.Lx, s.Ly), s.Lx);
+  c.m_star = sp.m_star;
+  c.orientation = to_string(sp.orientation);
+  c.Sx = sp.Sx_peak;
+  c.Sy = sp.Sy_peak;
+  c.S_threshold = sp.threshold;
+  c.psi6 = big_bond_order(last.discs, s.Lx, s.Ly).local;
+  // Window frames: g(r) summed; MSD over frames at whole drive periods.
+  const double nu = s.frequency;
+  PairCorrelation g;
+  bool have_g = false;
+  StroboscopicMSD msd(s.Lx);
+  for (const DumpFrame& f : frames) {
+    if (f.time < last.time - o.window - 1e-9) continue;
+    const PairCorrelation gf = big_pair_correlation(f.discs, s.Lx, s.Ly);
+    if (have_g) g.add(gf); else { g = gf; have_g = true; }
+    const double periods = f.time * nu;
+    if (nu <= 0 || std::abs(periods - std::round(periods)) < 1e-6 * std::max(1.0, periods)) msd.add(f.discs);
+  }
+  const StructureTest st = classify_structure(g);
+  c.structure = to_string(st.phase);
+  c.sqrt3 = st.has_sqrt3_peak ? st.sqrt3.height : 0.0;
+  const double Db = s.big.diameter;
+  c.msd = msd.samples() >= 2 ? msd.value().big / (Db * Db) : NAN;
+  // Stripes: a significant S_x peak. Not S_x > S_y: dense big discs layer
+  // at the walls (a large S_y) also where stripes are plain to see.
+  const bool striped = sp.m_star > 0 && sp.Sx_peak >= sp.threshold && c.order >= o.order_segregated;
+  if (!striped && std::isfinite(c.msd) && c.msd < o.msd_glass) c.cls = "G";
+  else if (!striped) c.cls = "M";
+  else c.cls = st.has_sqrt3_peak ? "CS" : "LS";
+  return c;
+}
+
+// With a run.seed axis: one row per setting of the other axes, the seeds'
+// completed points pooled (mean, standard deviation, standard error of the
+// order parameter, the stripe count m* and S_x(m*); the m* and class tallies).
+void write_ensemble(const fs::path& file, const std::vector<Axis>& axes, const std::vector<Point>& pts,
+                    const std::vector<Classified>& res, std::size_t seed_axis) {
+  std::map<std::vector<std::size_t>, std::vector<std::size_t>> groups;  // other axes' indices -> points
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    std::vector<std::size_t> key = pts[i].index;
+    key.erase(key.begin() + std::ptrdiff_t(seed_axis));
+    groups[key].push_back(i);
+  }
+  std::ofstream csv(file);
+  for (std::size_t k = 0; k < axes.size(); ++k)
+    if (k != seed_axis) csv << axes[k].key << ",";
+  csv << "seeds,completed,order_mean,order_sd,order_sem,m_star_mean,m_star_sd,m_star_sem,m_star_tally,"
+         "Sx_peak_mean,Sx_peak_sem,class_tally\n";
+  for (const auto& [key, members] : groups) {
+    std::vector<double> order, mstar, sx;
+    std::map<int, int> mtally;
+    std::map<std::string, int> ctally;
+    for (std::size_t i : members) {
+      const Classified& c = res[i];
+      if (c.status != "completed" || !c.have_state) continue;
+      order.push_back(c.order);
+      mstar.push_back(double(c.m_star));
+      sx.push_back(c.Sx);
+      ++mtally[c.m_star];
+      ++ctally[c.cls.empty() ? "-" : c.cls];
+    }
+    std::size_t a = 0;
+    for (std::size_t k = 0; k < axes.size(); ++k)
+      if (k != seed_axis) csv << axes[k].values[key[a++]] << ",";
+    const Moments o = moments(order), m = moments(mstar), x = moments(sx);
+    std::string mt, ct;
+    for (const auto& [v, count] : mtally) mt += (mt.empty() ? "" : " ") + std::to_string(v) + ":" + std::to_string(count);
+    for (const auto& [v, count] : ctally) ct += (ct.empty() ? "" : " ") + v + ":" + std::to_string(count);
+    char buf[320];
+    std::snprintf(buf, sizeof buf, "%zu,%zu,%.4g,%.3g,%.3g,%.4g,%.3g,%.3g,%s,%.4g,%.3g,%s\n", members.size(), o.n,
+                  o.mean, o.sd, o.sem, m.mean, m.sd, m.sem, mt.c_str(), x.mean, x.sem, ct.c_str());
+    csv << buf;
+  }
+}
+
+void write_montage(const fs::path& file, const std::vector<Axis>& axes, const std::vector<Point>& pts,
+                   const std::vector<Classified>& res) {
+  const int thumb_w = 320;
+  int thumb_h = 0;
+  for (const auto& c : res)
+    if (c.have_state) thumb_h = std::max(thumb_h, int(std::lround(thumb_w * c.model.Ly / c.model.Lx)));
+  if (thumb_h == 0) return;
+  const std::size_t nx = axes[0].values.size(), ny = axes.size() > 1 ? axes[1].values.size() : 1;
+  const int label_h = 26, margin_l = 90, margin_b = 60, margin_t = 40, pad = 12;
+  const int cell_w = thumb_w + pad, cell_h = thumb_h + label_h + pad;
+  cv::Mat img(margin_t + int(ny) * cell_h + margin_b, margin_l + int(nx) * cell_w + pad, CV_8UC3,
+              cv::Scalar(255, 255, 255));
+  const auto font = cv::FONT_HERSHEY_SIMPLEX;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const std::size_t ix = pts[i].index[0], iy = axes.size() > 1 ? pts[i].index[1] : 0;
+    // Second axis upwards, as a phase diagram.
+    const int x0 = margin_l + int(ix) * cell_w, y0 = margin_t + int(ny - 1 - iy) * cell_h;
+    const Classified& c = res[i];
+    std::string label = pts[i].name + "  " + (c.cls.empty() ? c.status : c.cls);
+    if (!c.cls.empty()) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "  m*=%d  order %.2f", c.m_star, c.order);
+      label += buf;
+    }
+    cv::putText(img, label, {x0, y0 + 18}, font, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    if (!c.have_state) continue;
+    RenderOptions ro;
+    ro.pixels_per_cm = double(thumb_w) / c.model.Lx;
+    ro.overlay = false;
+    cv::Mat frame = render_frame(c.final_state, c.model, c.t_end, ro), small;
+    cv::resize(frame, small, cv::Size(thumb_w, thumb_h), 0, 0, cv::INTER_AREA);
+    small.copyTo(img(cv::Rect(x0, y0 + label_h, thumb_w, thumb_h)));
+  }
+  for (std::size_t v = 0; v < nx; ++v)
+    cv::putText(img, axes[0].values[v], {margin_l + int(v) * cell_w + thumb_w / 2 - 20, int(margin_t + ny * cell_h + 22)},
+                font, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  cv::putText(img, axes[0].key, {margin_l, int(margin_t + ny * cell_h + 48)}, font, 0.6, cv::Scalar(0, 0, 0), 1,
+              cv::LINE_AA);
+  if (axes.size() > 1) {
+    for (std::size_t v = 0; v < ny; ++v)
+      cv::putText(img, axes[1].values[v], {8, margin_t + int(ny - 1 - v) * cell_h + label_h + thumb_h / 2}, font, 0.6,
+                  cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(img, axes[1].key + " (rows)", {8, 24}, font, 0.6, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  write_png(file.string(), img);
+}
+
+}  // namespace
+
+int sweep_command(const SweepOptions& o, const std::string& self_exe) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const fs::path out = o.out.empty() ? fs::path("runs") / ("sweep_" + fs::path(o.scenario).stem().string())
+                                     : fs::path(o.out);
+  std::vector<Axis> axes;
+  std::vector<Point> pts;
+  nlohmann::ordered_json identity;
+  try {
+    if (o.grid.empty()) throw ScenarioError("--grid: at least one axis key=v1,v2,... is needed");
+    for (const auto& g : o.grid) axes.push_back(parse_axis(g));
+    pts = make_points(axes);
+    // Every point is checked before anything runs. A point whose values are
+    // valid one by one but not together (an area fraction that cannot be
+    // packed, say) is reported and left out; if every point is refused, so
+    // is the sweep. A value wrong on its own (a typo) stops the sweep.
+    std::size_t accepted = 0;
+    std::string first_error;
+    for (Point& p : pts) {
+      std::vector<std::string> ov = o.overrides;
+      ov.insert(ov.end(), p.sets.begin(), p.sets.end());
+      try {
+        (void)load_scenario(o.scenario, ov);
+        ++accepted;
+      } catch (const ScenarioCombinationError& e) {
+        p.refused = e.what();
+        if (first_error.empty()) first_error = "sweep point " + p.name + ": " + e.what();
+      }
+    }
+    if (accepted == 0) throw ScenarioError(first_error + " (and every other point is refused too)");
+    for (const Point& p : pts)
+      if (!p.refused.empty()) std::cerr << "warning: sweep point " << p.name << " is refused: " << p.refused << "\n";
+    std::ifstream sf(o.scenario);
+    std::stringstream text;
+    text << sf.rdbuf();
+    identity["scenario"] = o.scenario;
+    identity["scenario_text"] = text.str();
+    identity["set"] = o.overrides;
+    identity["grid"] = o.grid;
+    identity["video"] = o.video;
+    if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out))) {
+      std::ifstream f(out / "sweep.json");
+      nlohmann::json old;
+      try {
+        old = nlohmann::json::parse(f);
+      } catch (const std::exception&) {
+        throw ScenarioError("--out " + out.string() + ": not empty and holds no sweep.json of a sweep; choose another folder");
+      }
+      if (old.value("identity", nlohmann::json()) != nlohmann::json(identity))
+        throw ScenarioError("--out " + out.string() +
+                            ": holds another sweep (scenario, its text, --set, --grid or --video differ); "
+                            "choose another folder");
+    }
+  } catch (const ScenarioError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  fs::create_directories(out / "logs");
+  auto write_state = [&](const std::vector<std::string>& status) {
+    nlohmann::ordered_json j;
+    j["identity"] = identity;
+    j["points"] = nlohmann::json::array();
+    for (std::size_t i = 0; i < pts.size(); ++i)
+      j["points"].push_back({{"name", pts[i].name}, {"set", pts[i].sets}, {"status", status[i]},
+                             {"refused", pts[i].refused}});
+    const fs::path tmp = out / "sweep.json.tmp";
+    std::ofstream(tmp) << j.dump(2) << "\n";
+    fs::rename(tmp, out / "sweep.json");
+  };
+  std::vector<std::string> status(pts.size());
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    status[i] = pts[i].refused.empty() ? point_status(out / pts[i].name) : "refused";
+    if (status[i] != "completed" && status[i] != "refused") todo.push_back(i);
+  }
+  write_state(status);
+  if (o.progress)
+    std::fprintf(stderr, "sweep: %zu points, %zu to run, %zu already completed, %zu refused\n", pts.size(),
+                 todo.size(), std::size_t(std::count(status.begin(), status.end(), "completed")),
+                 std::size_t(std::count(status.begin(), status.end(), "refused")));
+  const int jobs = std::max(1, resolve_threads(o.jobs));
+  std::map<pid_t, std::size_t> running;
+  std::size_t next = 0, finished = 0;
+  while (next < todo.size() || !running.empty()) {
+    while (next < todo.size() && int(running.size()) < jobs) {
+      const std::size_t i = todo[next++];
+      std::vector<std::string> args = {"run", o.scenario, "--out", (out / pts[i].name).string(), "--threads", "1",
+                                       "--no-progress", "--force"};
+      if (!o.video) args.push_back("--no-video");
+      for (const auto& ov : o.overrides) { args.push_back("--set"); args.push_back(ov); }
+      for (const auto& ov : pts[i].sets) { args.push_back("--set"); args.push_back(ov); }
+      const pid_t pid = spawn_run(self_exe, args, out / "logs" / (pts[i].name + ".log"));
+      if (pid < 0) {
+        std::cerr << "error: cannot start " << self_exe << "\n";
+        return kExitFailure;
+      }
+      running[pid] = i;
+      status[i] = "running";
+    }
+    write_state(status);
+    int ws = 0;
+    const pid_t pid = waitpid(-1, &ws, 0);
+    if (pid < 0) break;
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const std::size_t i = it->second;
+    running.erase(it);
+    status[i] = point_status(out / pts[i].name);
+    ++finished;
+    if (o.progress)
+      std::fprintf(stderr, "sweep: %s (%s) %s, exit %d  [%zu/%zu, %.0f s]\n", pts[i].name.c_str(),
+                   [&] { std::string t; for (const auto& x : pts[i].sets) t += (t.empty() ? "" : " ") + x; return t; }().c_str(),
+                   status[i].c_str(), WIFEXITED(ws) ? WEXITSTATUS(ws) : -1, finished, todo.size(),
+                   std::chrono::duration<double>(clock::now() - t0).count());
+  }
+  write_state(status);
+
+  std::vector<Classified> res(pts.size());
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    try {
+      if (!pts[i].refused.empty()) res[i].status = "refused";
+      else res[i] = classify(out / pts[i].name, o);
+    } catch (const std::exception& e) {
+      res[i].status = std::string("unreadable: ") + e.what();
+    }
+  }
+  {
+    std::ofstream csv(out / "phase_diagram.csv");
+    csv << "point";
+    for (const auto& a : axes) csv << "," << a.key;
+    csv << ",status,class,order,m_star,Sx_peak,Sy_peak,S_threshold,orientation,structure,sqrt3_peak,psi6_local,"
+           "msd_over_Db2,t_end,wall_time\n";
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const Classified& c = res[i];
+      csv << pts[i].name;
+      for (std::size_t k = 0; k < axes.size(); ++k) csv << "," << axes[k].values[pts[i].index[k]];
+      char buf[256];
+      std::snprintf(buf, sizeof buf, ",%s,%s,%.4g,%d,%.4g,%.4g,%.4g,%s,%s,%.4g,%.4g,%.4g,%.6g,%.4g\n",
+                    c.status.c_str(), c.cls.c_str(), c.order, c.m_star, c.Sx, c.Sy, c.S_threshold,
+                    c.orientation.c_str(), c.structure.c_str(), c.sqrt3, c.psi6, c.msd, c.t_end, c.wall);
+      csv << buf;
+    }
+  }
+  if (axes.size() <= 2) write_montage(out / "phase_diagram.png", axes, pts, res);
+  const auto seed_axis = std::find_if(axes.begin(), axes.end(), [](const Axis& a) { return a.key == "run.seed"; });
+  const bool ensemble = seed_axis != axes.end() && seed_axis->values.size() >= 2;
+  if (ensemble) write_ensemble(out / "ensemble.csv", axes, pts, res, std::size_t(seed_axis - axes.begin()));
+  std::size_t ok = 0, refused = 0;
+  for (const auto& c : res) {
+    ok += c.status == "completed";
+    refused += c.status == "refused";
+  }
+  std::cerr << "wrote " << out.string() << "/{sweep.json,phase_diagram.csv" << (axes.size() <= 2 ? ",phase_diagram.png" : "")
+            << (ensemble ? ",ensemble.csv" : "")
+            << "}: " << ok << " of " << pts.size() << " points completed, " << refused << " refused\n";
+  return ok + refused == pts.size() ? kExitOk : kExitFailure;
+}
+
+}  // namespace trayseg
