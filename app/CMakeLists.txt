@@ -1,12 +1,20 @@
 # Scenario and run-folder files (io/), initial states (setup/), the run
 # driver (driver/), the studies (studies/) and the command line (cli/).
 add_library(trayseg_app STATIC
+  driver/backend_factory.cpp
   driver/guard.cpp
   driver/run.cpp
+  driver/run_observers.cpp
+  driver/signals.cpp
+  driver/simulation.cpp
   io/checkpoint.cpp
   io/dump.cpp
+  io/output_folder.cpp
   io/run_folder.cpp
   io/scenario.cpp
+  io/series.cpp
+  io/summary.cpp
+  io/tracked_file.cpp
   setup/initial_state.cpp
   studies/accuracy.cpp
   studies/analyze.cpp

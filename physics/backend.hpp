@@ -2,82 +2,13 @@
 // initial state, advance, read the state, hold discs fixed.
 #pragma once
 
-#include "physics/model/contact_law.hpp"
-#include "physics/model/tray_bath.hpp"
+#include "physics/model/model.hpp"
 
-#include <algorithm>
-#include <array>
-#include <cstring>
-#include <stdexcept>
 #include <cstdint>
-#include <memory>
 #include <string>
 #include <vector>
 
 namespace trayseg {
-
-// Discs as structure of arrays. Species 0 = big, 1 = small.
-struct DiscState {
-  std::vector<double> x, y;      // position (cm); x in [0, Lx), y in [0, Ly]
-  std::vector<double> vx, vy;    // velocity (cm/s), lab frame
-  std::vector<double> diameter;  // D (cm)
-  std::vector<std::uint8_t> species;
-  std::vector<std::uint8_t> fixed;  // 1: held in place, not integrated
-
-  std::size_t size() const { return x.size(); }
-  void resize(std::size_t n) {
-    x.resize(n); y.resize(n); vx.resize(n); vy.resize(n);
-    diameter.resize(n); species.resize(n); fixed.resize(n);
-  }
-};
-
-// Resolved physical parameters, shared by all backends. cgs units.
-struct Model {
-  double Lx = 40;           // periodic tray length (cm)
-  double Ly = 20;           // distance between the walls (cm)
-  TrayDrive drive;          // amplitude (cm), frequency (Hz)
-  double kn = 2e5;          // contact spring constant (g/s^2)
-  double restitution = 0.8; // normal restitution e, all pairs and walls (1)
-  double Gamma = 0.2;       // noise strength (g^2 cm^2 s^-3)
-  NoiseDistribution noise_distribution = NoiseDistribution::Gaussian;  // of the unit-variance variates (no unit)
-  double dt = 6e-6;         // time step (s)
-  std::uint64_t seed = 1;   // keys every random number (integer, no unit)
-  std::array<TrayBath::SpeciesParams, kSpeciesCount> species{{{1.0, 0.28}, {0.03, 0.34}}};  // mass (g), drag (g/s)
-
-  PairCoefficients pair(int a, int b) const {
-    return pair_coefficients(kn, restitution, effective_mass(species[a].mass, species[b].mass));
-  }
-  // A wall, or a disc held fixed, is an infinite mass.
-  PairCoefficients wall(int a) const {
-    return pair_coefficients(kn, restitution, species[a].mass);
-  }
-  TrayBath bath() const {
-    return TrayBath(drive, species, Gamma, dt, seed, noise_distribution);
-  }
-};
-
-// The contacts that bound the time step: the pair or wall contact with the
-// smallest stability_limit (contact_law.hpp) and the shortest contact time.
-struct ContactLimits {
-  double stability_limit = 0;   // of the stiffest contact (s)
-  std::string stiffest;         // its name: "small-small", "big-wall", ...
-  double min_contact_time = 0;  // of the fastest contact (s)
-};
-inline ContactLimits contact_limits(const Model& m) {
-  const char* names[] = {"big", "small"};
-  ContactLimits c;
-  c.stability_limit = c.min_contact_time = 1e300;
-  for (int a = 0; a < kSpeciesCount; ++a)
-    for (int b = a; b <= kSpeciesCount; ++b) {  // b = kSpeciesCount: the wall
-      const PairCoefficients p = b == kSpeciesCount ? m.wall(a) : m.pair(a, b);
-      if (stability_limit(p) < c.stability_limit) {
-        c.stability_limit = stability_limit(p);
-        c.stiffest = std::string(names[a]) + "-" + (b == kSpeciesCount ? "wall" : names[b]);
-      }
-      c.min_contact_time = std::min(c.min_contact_time, p.contact_time);
-    }
-  return c;
-}
 
 // Quantities a backend accumulates between two calls of take_diagnostics().
 struct Diagnostics {
@@ -101,6 +32,9 @@ class Backend {
   // Hold disc i in place (velocity zero) or release it.
   virtual void set_fixed(std::size_t i, bool fixed) = 0;
   virtual Diagnostics take_diagnostics() = 0;
+  // Largest overlap / min(D_i, D_j) now (1), walls counting with D_i; the
+  // same number take_diagnostics() reports, without ending its interval.
+  virtual double max_overlap() const = 0;
   virtual const Model& model() const = 0;
 
   // Checkpoints: the backend's whole dynamic state (step, positions,
@@ -131,63 +65,5 @@ class Backend {
 
   double time() const { return double(step_count()) * model().dt; }
 };
-
-// Little helpers for save()/restore(): raw bytes of trivially copyable
-// values and vectors, read back with a bounds check.
-class BlobWriter {
- public:
-  template <class T> void put(const T& v) {
-    const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
-    bytes_.insert(bytes_.end(), p, p + sizeof(T));
-  }
-  template <class T, class A> void put(const std::vector<T, A>& v) {
-    put(std::uint64_t(v.size()));
-    const auto* p = reinterpret_cast<const std::uint8_t*>(v.data());
-    bytes_.insert(bytes_.end(), p, p + sizeof(T) * v.size());
-  }
-  std::vector<std::uint8_t> take() { return std::move(bytes_); }
-
- private:
-  std::vector<std::uint8_t> bytes_;
-};
-
-class BlobReader {
- public:
-  explicit BlobReader(const std::vector<std::uint8_t>& b) : b_(b) {}
-  template <class T> void get(T& v) { copy(&v, sizeof(T)); }
-  template <class T, class A> void get(std::vector<T, A>& v) {
-    std::uint64_t n = 0;
-    get(n);
-    if (n > (b_.size() - pos_) / sizeof(T)) throw std::runtime_error("checkpoint blob: vector longer than the data");
-    v.resize(n);
-    copy(v.data(), sizeof(T) * n);
-  }
-  // Same as get, and the size must equal `n` (a state of another size is refused).
-  template <class T, class A> void get_sized(std::vector<T, A>& v, std::size_t n) {
-    get(v);
-    if (v.size() != n) throw std::runtime_error("checkpoint blob: holds " + std::to_string(v.size()) +
-                                                " discs, this backend has " + std::to_string(n));
-  }
-  void expect_end() const {
-    if (pos_ != b_.size()) throw std::runtime_error("checkpoint blob: trailing bytes");
-  }
-
- private:
-  void copy(void* dst, std::size_t n) {
-    if (n > b_.size() - pos_) throw std::runtime_error("checkpoint blob: truncated");
-    if (n) std::memcpy(dst, b_.data() + pos_, n);
-    pos_ += n;
-  }
-  const std::vector<std::uint8_t>& b_;
-  std::size_t pos_ = 0;
-};
-
-struct BackendOptions {
-  int threads = 1;        // worker threads (threads; results do not depend on it)
-  double skin = 0.15;     // neighbour-list skin (cm), reference backend
-};
-
-std::unique_ptr<Backend> make_reference_backend(const Model& model, const DiscState& init,
-                                                const BackendOptions& options);
 
 }  // namespace trayseg

@@ -151,8 +151,8 @@ int polygon_vertices(int r_fixed) {
 int drawn_radius(double r_px) {
   constexpr double kEdge = 0.65;  // px
   auto factor = [](int n) {
-    const double a = 2 * 3.14159265358979323846 / n;
-    return std::sqrt(n * std::sin(a) / (2 * 3.14159265358979323846));
+    const double a = 2 * kPi / n;
+    return std::sqrt(n * std::sin(a) / (2 * kPi));
   };
   // Radius that comes out of asking for r_fixed.
   auto result = [&](int r_fixed) {

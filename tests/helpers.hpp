@@ -14,7 +14,6 @@
 
 namespace trayseg::test {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // The paper's parameters (physics.md) with drive and noise as asked.
 inline Model paper_model(double dt, bool drive, bool noise) {

@@ -3,6 +3,7 @@
 // and one place where it must differ from the spring-dashpot reference.
 // Every suite name starts with Box2D so that --gtest_filter='*Box2D*' runs
 // exactly these.
+#include "physics/reference/reference_backend.hpp"
 #include "physics/box2d/box2d_backend.hpp"
 #include "helpers.hpp"
 #include "app/setup/initial_state.hpp"
@@ -126,7 +127,7 @@ TEST(Box2DBath, SharesTheNoiseHistoryOfTheReference) {
   DiscState d;
   add_disc(d, 0, 1.0, 10.0, 10.0, 0.0, 0.0);
   add_disc(d, 1, 0.7, 30.0, 10.0, 0.0, 0.0);
-  auto a = make_reference_backend(m, d, BackendOptions{});
+  auto a = make_reference_backend(m, d, ReferenceOptions{});
   auto b = box2d(m, d);
   DiscState sa, sb;
   double worst = 0, scale = 0;
@@ -335,7 +336,7 @@ TEST(Box2DSeam, CollisionAcrossTheSeamEqualsTheBulk) {
     if (st.wraps > 0) ++wrapped;
     for (std::size_t i = 0; i < 2; ++i) {
       worst_v = std::max({worst_v, std::abs(s.vx[i] - bulk.vx[i]), std::abs(s.vy[i] - bulk.vy[i])});
-      const double rel = minimum_image((s.x[i] - x0) - (bulk.x[i] - (Lx / 2 - 2.0)), Lx);
+      const double rel = minimum_image_wrapped((s.x[i] - x0) - (bulk.x[i] - (Lx / 2 - 2.0)), Lx);
       worst_x = std::max(worst_x, std::abs(rel));
     }
   }
@@ -575,7 +576,7 @@ std::vector<double> chain_hit(bool use_box2d, double v, const Box2DOptions& o = 
   add_disc(d, 0, 1.0, 19.0, 10.0, 0.0, 0.0);
   add_disc(d, 0, 1.0, 20.0, 10.0, 0.0, 0.0);
   add_disc(d, 0, 1.0, 21.0, 10.0, 0.0, 0.0);
-  auto b = use_box2d ? box2d(m, d, o) : make_reference_backend(m, d, BackendOptions{});
+  auto b = use_box2d ? box2d(m, d, o) : make_reference_backend(m, d, ReferenceOptions{});
   b->advance(std::uint64_t(std::llround(0.05 / m.dt)));  // 50 ms: ten contact times of the reference
   DiscState s;
   b->read_state(s);
@@ -643,7 +644,7 @@ TEST(Box2DBackendApi, FixedDiscsWallForcesAndState) {
   b->set_fixed(0, false);
   const Diagnostics g2 = b->take_diagnostics();
   EXPECT_TRUE(g2.fixed_index.empty());
-  EXPECT_THROW(box2d_stats(*make_reference_backend(m, d, BackendOptions{})), std::invalid_argument);
+  EXPECT_THROW(box2d_stats(*make_reference_backend(m, d, ReferenceOptions{})), std::invalid_argument);
 }
 
 }  // namespace

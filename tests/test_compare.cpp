@@ -7,7 +7,12 @@
 #include "app/studies/compare.hpp"
 #include "helpers.hpp"
 #include "app/setup/initial_state.hpp"
+#include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"
+#include "app/driver/run_observers.hpp"
+#include "app/io/output_folder.hpp"
+#include "app/io/summary.hpp"
+#include "app/setup/initial_state.hpp"
 #include "app/io/scenario.hpp"
 
 #include <gtest/gtest.h>

@@ -1,5 +1,6 @@
 // Head-on collisions: restitution e and contact time t_c of physics.md for
 // the three pair types and the wall, over impact speeds 0.1 to 200 cm/s.
+#include "physics/reference/reference_backend.hpp"
 #include "helpers.hpp"
 
 #include <gtest/gtest.h>
@@ -20,7 +21,7 @@ Collision collide(int sa, int sb, double v, double dt) {
   Model m = frictionless(paper_model(dt, false, false));
   const double Da = sa == 0 ? 1.0 : 0.7, Db = sb == 0 ? 1.0 : 0.7;
   const DiscState d = head_on_pair(m, sa, sb, v, 0.01);  // 0.01 cm between surfaces
-  BackendOptions opt;
+  ReferenceOptions opt;
   auto b = make_reference_backend(m, d, opt);
   DiscState s;
   auto overlap = [&]() {
@@ -113,7 +114,7 @@ TEST(FixedDisc, IsAnInfiniteMassAndReportsItsForce) {
   add_disc(d, 0, 1.0, 20.0, 10.0, 0.0, 0.0);
   add_disc(d, 1, 0.7, 20.0 - 0.85 - 0.01, 10.0, 10.0, 0.0);
   d.fixed[0] = 1;
-  auto b = make_reference_backend(m, d, BackendOptions{});
+  auto b = make_reference_backend(m, d, ReferenceOptions{});
   b->take_diagnostics();
   b->advance(2000);  // 12 ms: approach (1 ms), contact, separation
   const Diagnostics diag = b->take_diagnostics();
@@ -136,7 +137,7 @@ TEST(Walls, PressureIsTheMomentumFlux) {
   const Model m = frictionless(paper_model(6e-6, false, false));
   DiscState d;
   add_disc(d, 1, 0.7, 20.0, 0.35 + 0.01, 0.0, -10.0);  // hits the bottom wall first
-  auto b = make_reference_backend(m, d, BackendOptions{});
+  auto b = make_reference_backend(m, d, ReferenceOptions{});
   b->take_diagnostics();
   b->advance(1000);  // 6 ms: one bounce on the bottom wall, none on the top
   const Diagnostics diag = b->take_diagnostics();

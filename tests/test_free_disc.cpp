@@ -1,5 +1,6 @@
 // A free disc on the tray (eq. 5): velocity and displacement amplitude and
 // the lag behind the tray velocity, against physics.md, at several dt.
+#include "physics/reference/reference_backend.hpp"
 #include "helpers.hpp"
 
 #include <gtest/gtest.h>
@@ -21,7 +22,7 @@ TEST_P(FreeDisc, MatchesEquationFive) {
   const Model m = paper_model(dt, true, false);
   DiscState d;
   add_disc(d, e.species, e.species == 0 ? 1.0 : 0.7, 20.0, 10.0, 0.0, 0.0);
-  auto b = make_reference_backend(m, d, BackendOptions{});
+  auto b = make_reference_backend(m, d, ReferenceOptions{});
   // Let the start-up transient decay: 8 relaxation times (e^-8 = 3e-4).
   const double tau = m.species[e.species].mass / m.species[e.species].drag;
   b->advance(std::uint64_t(std::ceil(8 * tau / dt)));

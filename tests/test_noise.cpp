@@ -5,6 +5,7 @@
 // noise update is exact at any dt, so a coarse dt tests the same law cheaply;
 // 4e-4 s is just below the contact stability limit (a disc that drifts into
 // a wall or another disc must still bounce).
+#include "physics/reference/reference_backend.hpp"
 #include "helpers.hpp"
 
 #include <gtest/gtest.h>
@@ -27,7 +28,7 @@ TEST_P(NoiseTemperature, EquipartitionPerSpecies) {
   for (int k = 0; k < 2 * per_species; ++k) {
     add_disc(d, k % 2, 0.01, 1.0 + 2.5 * (k % 78), 1.0 + 2.5 * (k / 78), 0.0, 0.0);
   }
-  auto b = make_reference_backend(m, d, BackendOptions{1, 0.5});
+  auto b = make_reference_backend(m, d, ReferenceOptions{1, 0.5});
   const double tau_b = m.species[0].mass / m.species[0].drag;
   b->advance(std::uint64_t(5 * tau_b / m.dt));  // equilibrate: 5 tau of the slow species
   EnergyMoments mo;

@@ -23,7 +23,7 @@ double worst_overlap(const DiscState& d, double Lx, double Ly) {
   double worst = -1;
   for (std::size_t i = 0; i < d.size(); ++i) {
     for (std::size_t j = i + 1; j < d.size(); ++j) {
-      const double dx = minimum_image(d.x[i] - d.x[j], Lx), dy = d.y[i] - d.y[j];
+      const double dx = minimum_image_wrapped(d.x[i] - d.x[j], Lx), dy = d.y[i] - d.y[j];
       worst = std::max(worst, (d.diameter[i] + d.diameter[j]) / 2 - std::sqrt(dx * dx + dy * dy));
     }
     worst = std::max(worst, d.diameter[i] / 2 - d.y[i]);

@@ -1,5 +1,6 @@
 // Periodic x: a collision across the seam equals the same collision in the
 // bulk, and total x-momentum is conserved when drag, drive and noise are off.
+#include "physics/reference/reference_backend.hpp"
 #include "helpers.hpp"
 
 #include <gtest/gtest.h>
@@ -15,7 +16,7 @@ DiscState run_pair(double x_left, double Lx, std::uint64_t steps) {
   double xs = x_left + 0.5 + 0.35 + 0.02;
   if (xs >= Lx) xs -= Lx;
   add_disc(d, 1, 0.7, xs, 10.2, 0.0, 0.0);
-  auto b = make_reference_backend(m, d, BackendOptions{});
+  auto b = make_reference_backend(m, d, ReferenceOptions{});
   b->advance(steps);
   DiscState s;
   b->read_state(s);
@@ -45,7 +46,7 @@ TEST(Periodic, GasConservesMomentum) {
     const double x = 0.2 * k, y = 1.0 + 2.0 * (k % 10);
     add_disc(d, k % 2, k % 2 ? 0.7 : 1.0, x, y, 30.0 * std::sin(1.7 * k), 20.0 * std::cos(2.3 * k));
   }
-  auto b = make_reference_backend(m, d, BackendOptions{1, 0.15});
+  auto b = make_reference_backend(m, d, ReferenceOptions{1, 0.15});
   DiscState s;
   b->read_state(s);
   const double p0 = total_px(s, m);

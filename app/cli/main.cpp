@@ -7,7 +7,12 @@
 #include "app/studies/stability.hpp"
 #include "app/studies/sweep.hpp"
 #include "app/studies/export_lammps.hpp"
+#include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"
+#include "app/driver/run_observers.hpp"
+#include "app/io/output_folder.hpp"
+#include "app/io/summary.hpp"
+#include "app/setup/initial_state.hpp"
 #include "app/io/run_folder.hpp"
 
 #include <CLI/CLI.hpp>

@@ -1,10 +1,6 @@
 // `trayseg run`: a scenario to a folder of outputs.
 #pragma once
 
-#include "physics/backend.hpp"
-#include "app/driver/guard.hpp"
-#include "render/renderer.hpp"
-#include "app/io/scenario.hpp"
 
 #include <filesystem>
 #include <memory>
@@ -27,36 +23,6 @@ struct RunOptions {
   bool progress = true;               // progress line on stderr
   bool video = true;                  // write video.mp4 and the snapshots
 };
-
-// Frame options from the scenario's [video] keys.
-RenderOptions render_options(const Scenario& s);
-
-// Physics backend selected by the scenario; throws ScenarioError if it is unknown.
-std::unique_ptr<Backend> make_backend(const Scenario& s, const DiscState& init, int threads);
-
-int resolve_threads(int requested);
-
-// Library versions as "name": "version" pairs, for summary.json.
-std::vector<std::pair<std::string, std::string>> library_versions();
-
-// The first step of every command that writes a run folder: load and check
-// the scenario (warnings to stderr) and refuse an output folder that is not
-// empty unless `force`. Throws ScenarioError.
-Scenario load_for_output(const std::string& file, const std::vector<std::string>& overrides,
-                         const std::filesystem::path& out, bool force);
-// Its folder check alone, for commands without a scenario file: a non-empty
-// folder needs `force`, a file is never one, and a folder that cannot be
-// made (a missing or read-only parent) is refused. Throws ScenarioError.
-void check_output_folder(const std::filesystem::path& out, bool force);
-
-// Refuses (ScenarioError naming the scenario, and init.file if it gave the
-// state) an initial state that the run's guard would stop at once: not
-// finite, outside the tray, too fast (app/driver/guard.hpp). Every command that
-// builds backends from a scenario calls it first.
-void check_initial_state(const Scenario& s, const DiscState& init, const std::string& backend);
-// The same refusal for a trip found otherwise (the backend's overlap check).
-[[noreturn]] void refuse_initial_state(const Scenario& s, const DiscState& init, const std::string& backend,
-                                       GuardTrip trip);
 
 // Runs write checkpoint.bin every checkpoint.interval seconds of wall time
 // (app/io/checkpoint.hpp), and on SIGINT/SIGTERM: the first signal finishes the

@@ -1,5 +1,7 @@
 #include "app/io/checkpoint.hpp"
 
+#include "physics/blob.hpp"
+
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <unistd.h>

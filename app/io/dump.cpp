@@ -30,6 +30,12 @@ void write_dump_frame(std::ostream& out, double time, std::uint64_t step, double
   }
 }
 
+std::string dump_frame_text(double time, std::uint64_t step, double Lx, double Ly, const DiscState& s) {
+  std::ostringstream os;
+  write_dump_frame(os, time, step, Lx, Ly, s);
+  return os.str();
+}
+
 namespace {
 
 // The refusal names the file and line. Bytes of the input quoted in `what`

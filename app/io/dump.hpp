@@ -21,6 +21,8 @@ struct DumpFrame {
 
 void write_dump_frame(std::ostream& out, double time, std::uint64_t step, double Lx, double Ly,
                       const DiscState& s);
+// The same frame as text.
+std::string dump_frame_text(double time, std::uint64_t step, double Lx, double Ly, const DiscState& s);
 
 // Reads every frame; throws std::runtime_error naming the file and line.
 // Also reads LAMMPS's own dumps (dump custom, as export-lammps writes them):

@@ -21,12 +21,13 @@ namespace {
 using RealRef = double& (*)(Scenario&);
 using OptRealRef = std::optional<double>& (*)(Scenario&);
 using IntRef = std::int64_t& (*)(Scenario&);
+using Int32Ref = int& (*)(Scenario&);
 using OptIntRef = std::optional<std::int64_t>& (*)(Scenario&);
 using SeedRef = std::uint64_t& (*)(Scenario&);
 using StrRef = std::string& (*)(Scenario&);
 using RealListRef = std::vector<double>& (*)(Scenario&);
 using BoolRef = bool& (*)(Scenario&);
-using Ref = std::variant<RealRef, OptRealRef, IntRef, OptIntRef, SeedRef, StrRef, RealListRef, BoolRef>;
+using Ref = std::variant<RealRef, OptRealRef, IntRef, Int32Ref, OptIntRef, SeedRef, StrRef, RealListRef, BoolRef>;
 
 enum class Bound { Any, Positive, NonNegative, Fraction01, Restitution, AtLeastOne };
 
@@ -96,23 +97,23 @@ const std::vector<Key>& schema() {
       {"box2d.dt", RealRef(REF(box2d_dt)), Bound::NonNegative,
        "time step of the Box2D backend (s); 0 = from the total area fraction: 1e-3 up to 0.70, "
        "2e-4 up to 0.82, 1e-4 above (Box2D needs v dt well below the gaps)"},
-      {"box2d.velocity_iterations", IntRef(REF(box2d_velocity_iterations)), Bound::AtLeastOne,
+      {"box2d.velocity_iterations", Int32Ref(REF(box2d.velocity_iterations)), Bound::AtLeastOne,
        "contact-solver velocity iterations per Step (1)"},
-      {"box2d.position_iterations", IntRef(REF(box2d_position_iterations)), Bound::NonNegative,
+      {"box2d.position_iterations", Int32Ref(REF(box2d.position_iterations)), Bound::NonNegative,
        "overlap-correction iterations per Step, positions only (1)"},
-      {"box2d.substeps", IntRef(REF(box2d_substeps)), Bound::AtLeastOne,
+      {"box2d.substeps", Int32Ref(REF(box2d.substeps)), Bound::AtLeastOne,
        "b2World::Step calls per time step; drag and noise once per step (1)"},
-      {"box2d.warm_starting", BoolRef(REF(box2d_warm_starting)), Bound::Any,
+      {"box2d.warm_starting", BoolRef(REF(box2d.warm_starting)), Bound::Any,
        "Box2D warm starting (bool); off: with e = 0.8 it blew up dense states"},
-      {"box2d.continuous", BoolRef(REF(box2d_continuous)), Bound::Any,
+      {"box2d.continuous", BoolRef(REF(box2d.continuous)), Bound::Any,
        "time-of-impact collision (bool); off: the walls are thick and speeds are capped at 2 cm per Step"},
-      {"box2d.double_positions", BoolRef(REF(box2d_double_positions)), Bound::Any,
+      {"box2d.double_positions", BoolRef(REF(box2d.double_positions)), Bound::Any,
        "keep positions in double beside Box2D's floats (bool; slow drifts far from x = Lx/2 survive)"},
-      {"box2d.wrap_hysteresis", RealRef(REF(box2d_wrap_hysteresis)), Bound::NonNegative,
+      {"box2d.wrap_hysteresis", RealRef(REF(box2d.wrap_hysteresis)), Bound::NonNegative,
        "distance past the seam before a disc is wrapped (cm)"},
-      {"box2d.ghost_margin", RealRef(REF(box2d_ghost_margin)), Bound::Positive,
+      {"box2d.ghost_margin", RealRef(REF(box2d.ghost_margin)), Bound::Positive,
        "extra width of the seam's ghost strip, must exceed v_max dt (cm)"},
-      {"box2d.wall_thickness", RealRef(REF(box2d_wall_thickness)), Bound::Positive,
+      {"box2d.wall_thickness", RealRef(REF(box2d.wall_thickness)), Bound::Positive,
        "thickness of the wall boxes (cm)"},
       {"video.fps", RealRef(REF(video_fps)), Bound::Positive, "frames per second of video.mp4 (1/s)"},
       {"video.speedup", RealRef(REF(video_speedup)), Bound::Positive,
@@ -274,14 +275,20 @@ void assign(Scenario& s, const Key& k, const toml::node& n, const Context& c) {
           const double v = n.is_integer() ? double(*n.value<std::int64_t>()) : *n.value<double>();
           check_bound(c, k, v, text);
           ref(s) = v;
-        } else if constexpr (std::is_same_v<R, IntRef> || std::is_same_v<R, OptIntRef> ||
-                             std::is_same_v<R, SeedRef>) {
+        } else if constexpr (std::is_same_v<R, IntRef> || std::is_same_v<R, Int32Ref> ||
+                             std::is_same_v<R, OptIntRef> || std::is_same_v<R, SeedRef>) {
           if (!n.is_integer())
             fail(c, k.path, text, std::string("must be an integer (") + k.doc + ")");
           const std::int64_t v = *n.value<std::int64_t>();
           check_bound(c, k, double(v), text);
-          if constexpr (std::is_same_v<R, SeedRef>) ref(s) = std::uint64_t(v);
-          else ref(s) = v;
+          if constexpr (std::is_same_v<R, Int32Ref>) {
+            if (v > 1000000) fail(c, k.path, text, std::string("must be at most 1000000 (") + k.doc + ")");
+            ref(s) = int(v);
+          } else if constexpr (std::is_same_v<R, SeedRef>) {
+            ref(s) = std::uint64_t(v);
+          } else {
+            ref(s) = v;
+          }
         } else if constexpr (std::is_same_v<R, BoolRef>) {
           if (!n.is_boolean()) fail(c, k.path, text, std::string("must be true or false (") + k.doc + ")");
           ref(s) = *n.value<bool>();

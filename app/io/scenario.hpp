@@ -4,6 +4,7 @@
 #pragma once
 
 #include "physics/backend.hpp"
+#include "physics/box2d/box2d_backend.hpp"
 
 #include <cstdint>
 #include <optional>
@@ -39,7 +40,7 @@ struct SpeciesSpec {
   // Phi from area_fraction, or from count by eq. (6) (1); 0 if neither is set.
   double nominal_area_fraction(double Lx, double Ly) const {
     if (area_fraction) return *area_fraction;
-    if (count) return double(*count) * 3.14159265358979323846 * mean_square_diameter() / (4 * Lx * Ly);
+    if (count) return double(*count) * kPi * mean_square_diameter() / (4 * Lx * Ly);
     return 0;
   }
 };
@@ -82,17 +83,10 @@ struct Scenario {
   // [reference]
   double skin = 0.15;            // neighbour-list skin (cm)
 
-  // [box2d]: the Box2D backend (physics/box2d/box2d_backend.hpp has the reasons)
-  double box2d_dt = 0;                 // its time step (s); 0 = chosen from the density
-  std::int64_t box2d_velocity_iterations = 8;  // solver velocity iterations per Step (1)
-  std::int64_t box2d_position_iterations = 3;  // overlap-correction iterations per Step (1)
-  std::int64_t box2d_substeps = 1;     // b2World::Step calls per time step (1)
-  bool box2d_warm_starting = false;    // (bool) off: it blew up dense states
-  bool box2d_continuous = false;       // time-of-impact collision (bool; off: walls are thick)
-  bool box2d_double_positions = true;  // positions in double beside Box2D's floats (bool)
-  double box2d_wrap_hysteresis = 1.0;  // cm past the seam before a wrap
-  double box2d_ghost_margin = 0.5;     // cm of extra ghost strip (> v_max dt)
-  double box2d_wall_thickness = 10.0;  // cm
+  // [box2d]: the Box2D backend; its settings, defaults and units are those
+  // of Box2DOptions (physics/box2d/box2d_backend.hpp has the reasons)
+  double box2d_dt = 0;   // its time step (s); 0 = chosen from the density
+  Box2DOptions box2d;    // iterations, sub-steps, warm starting, seam and walls
 
   // The time step the selected backend uses (s).
   double backend_dt() const;

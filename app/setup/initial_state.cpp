@@ -10,7 +10,6 @@
 namespace trayseg {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 // Gaussian diameter, redrawn outside mean +- 3 sd.
 double draw_diameter(const CounterRng& rng, const SpeciesSpec& sp, std::uint32_t disc) {
@@ -136,6 +135,19 @@ DiscState build_fixed_pair_state(const Scenario& s, double gap) {
   }
   place(s, rq, d);
   return d;
+}
+
+void refuse_initial_state(const Scenario& s, const DiscState& init, const std::string& backend, GuardTrip t) {
+  t.cause = s.init_kind == "file" ? "the dump holds it; choose another init.file or init.frame"
+                                  : "a defect of the initial packing; please report it";
+  throw ScenarioError(s.where() + ": the initial state" +
+                      (s.init_kind == "file" ? " (init.file = \"" + s.init_file + "\")" : std::string()) +
+                      " is refused: " + describe(t, init, 0, 0.0, backend));
+}
+
+void check_initial_state(const Scenario& s, const DiscState& init, const std::string& backend) {
+  if (const auto t = check_state(init, s.model(), backend, guard_limits(s.init_max_overlap)))
+    refuse_initial_state(s, init, backend, *t);
 }
 
 }  // namespace trayseg

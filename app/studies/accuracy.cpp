@@ -1,3 +1,4 @@
+#include "physics/reference/reference_backend.hpp"
 #include "app/studies/accuracy.hpp"
 
 #include "app/util/format.hpp"
@@ -8,7 +9,12 @@
 #include "physics/analysis/observables.hpp"
 #include "app/util/parallel.hpp"
 #include "render/plot.hpp"
+#include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"
+#include "app/driver/run_observers.hpp"
+#include "app/io/output_folder.hpp"
+#include "app/io/summary.hpp"
+#include "app/setup/initial_state.hpp"
 #include "app/io/scenario.hpp"
 
 #include <Eigen/Dense>
@@ -29,7 +35,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 const char* kSpeciesName[] = {"big", "small"};
 const TrayDrive kPaperDrive{1.2, 12.0};  // A (cm), nu (Hz): physics.md
 
@@ -81,7 +86,7 @@ std::string Setting::label() const {
 
 std::unique_ptr<Backend> make_setting_backend(const Setting& s, Model m, const DiscState& init) {
   m.dt = s.dt;
-  if (s.backend == "reference") return make_reference_backend(m, init, BackendOptions{});
+  if (s.backend == "reference") return make_reference_backend(m, init, ReferenceOptions{});
   if (s.backend == "box2d") {
     Box2DOptions b;  // the other settings keep the backend's defaults (box2d_backend.hpp)
     if (s.velocity_iterations > 0) b.velocity_iterations = s.velocity_iterations;
@@ -1018,7 +1023,7 @@ int accuracy_command(const AccuracyOptions& o) {
     {
       Model m = scene_model;
       m.dt = 2.5e-5;  // s: past the first contacts quickly
-      auto b = make_reference_backend(m, init, BackendOptions{});
+      auto b = make_reference_backend(m, init, ReferenceOptions{});
       b->advance(std::uint64_t(0.2 / m.dt));
       b->read_state(warm);
     }

@@ -3,7 +3,12 @@
 #include "physics/analysis/analysis.hpp"
 #include "app/io/dump.hpp"
 #include "physics/analysis/observables.hpp"
+#include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"
+#include "app/driver/run_observers.hpp"
+#include "app/io/output_folder.hpp"
+#include "app/io/summary.hpp"
+#include "app/setup/initial_state.hpp"
 #include "app/io/scenario.hpp"
 
 #include <CLI/CLI.hpp>

@@ -4,7 +4,12 @@
 
 #include "app/setup/initial_state.hpp"
 #include "physics/analysis/observables.hpp"
+#include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"
+#include "app/driver/run_observers.hpp"
+#include "app/io/output_folder.hpp"
+#include "app/io/summary.hpp"
+#include "app/setup/initial_state.hpp"
 
 #include <immintrin.h>
 #include <pthread.h>

@@ -8,7 +8,12 @@
 #include "physics/analysis/observables.hpp"
 #include "app/driver/progress.hpp"
 #include "render/renderer.hpp"
+#include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"
+#include "app/driver/run_observers.hpp"
+#include "app/io/output_folder.hpp"
+#include "app/io/summary.hpp"
+#include "app/setup/initial_state.hpp"
 #include "render/video.hpp"
 
 #include <nlohmann/json.hpp>
@@ -824,12 +829,12 @@ int compare_command(const CompareOptions& o) {
                    {"particle_steps_per_second", b2d->seconds() > 0 ? steps_both / b2d->seconds() : 0.0},
                    {"threads", 1},
                    {"model_dt", mb.dt},
-                   {"velocity_iterations", sb.box2d_velocity_iterations},
-                   {"position_iterations", sb.box2d_position_iterations},
-                   {"substeps", sb.box2d_substeps},
-                   {"warm_starting", sb.box2d_warm_starting},
-                   {"continuous", sb.box2d_continuous},
-                   {"double_positions", sb.box2d_double_positions},
+                   {"velocity_iterations", sb.box2d.velocity_iterations},
+                   {"position_iterations", sb.box2d.position_iterations},
+                   {"substeps", sb.box2d.substeps},
+                   {"warm_starting", sb.box2d.warm_starting},
+                   {"continuous", sb.box2d.continuous},
+                   {"double_positions", sb.box2d.double_positions},
                    {"wraps", bs.wraps},
                    {"clamped", bs.clamped},
                    {"resyncs", bs.resyncs},

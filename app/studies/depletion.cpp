@@ -5,7 +5,12 @@
 #include "physics/analysis/observables.hpp"
 #include "app/util/parallel.hpp"
 #include "render/plot.hpp"
+#include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"
+#include "app/driver/run_observers.hpp"
+#include "app/io/output_folder.hpp"
+#include "app/io/summary.hpp"
+#include "app/setup/initial_state.hpp"
 
 #include <nlohmann/json.hpp>
 

@@ -2,7 +2,12 @@
 
 #include "physics/model/contact_law.hpp"
 #include "app/setup/initial_state.hpp"
+#include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"
+#include "app/driver/run_observers.hpp"
+#include "app/io/output_folder.hpp"
+#include "app/io/summary.hpp"
+#include "app/setup/initial_state.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -21,7 +26,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // Shortest decimal text that reads back as exactly v.
 std::string num(double v) {

@@ -24,7 +24,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kContactStart = 2e-3;  // s: every collision case touches at this time
 
 // The schema's defaults (the paper's model), discs given in memory.

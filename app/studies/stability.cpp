@@ -5,7 +5,12 @@
 #include "app/driver/guard.hpp"
 #include "app/setup/initial_state.hpp"
 #include "app/util/parallel.hpp"
+#include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"
+#include "app/driver/run_observers.hpp"
+#include "app/io/output_folder.hpp"
+#include "app/io/summary.hpp"
+#include "app/setup/initial_state.hpp"
 #include "app/io/scenario.hpp"
 
 #include <algorithm>
@@ -24,7 +29,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 std::string fmt(double v, const char* f = "%.3g") { return format_number(v, f); }
 
@@ -247,8 +251,8 @@ Row run_variant(const Case& c, const Variant& v, bool quick) {
   try {
     s = scenario(c.name, c.toml, sets);
     row.setting = v.backend == "box2d" ? "box2d dt=" + fmt(s.backend_dt(), "%g") + " it=" +
-                                             std::to_string(s.box2d_velocity_iterations) + " sub=" +
-                                             std::to_string(s.box2d_substeps)
+                                             std::to_string(s.box2d.velocity_iterations) + " sub=" +
+                                             std::to_string(s.box2d.substeps)
                                        : "dt=" + fmt(s.dt, "%g");
     init = c.state ? c.state(s) : build_initial_state(s);
   } catch (const ScenarioError& e) {

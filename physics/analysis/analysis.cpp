@@ -12,7 +12,6 @@
 namespace trayseg {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 // Visits every pair (i, j) of the discs listed in `idx` (i before j in idx
 // order of the cell scan, each unordered pair once) with centre distance <
@@ -136,11 +135,6 @@ double like_fraction(const std::vector<std::pair<std::uint32_t, std::uint32_t>>&
 }
 
 }  // namespace
-
-double minimum_image(double dx, double Lx) {
-  dx -= Lx * std::nearbyint(dx / Lx);
-  return dx;
-}
 
 Segregation segregation_order(const DiscState& d, double Lx, double Ly,
                               const SegregationOptions& o) {

@@ -12,6 +12,7 @@
 #pragma once
 
 #include "physics/backend.hpp"
+#include "physics/model/geometry.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -21,8 +22,6 @@
 
 namespace trayseg {
 
-// dx taken to its periodic image closest to 0: the result is in [-Lx/2, Lx/2].
-double minimum_image(double dx, double Lx);
 
 // ---------------------------------------------------------------------------
 // Segregation order parameter.

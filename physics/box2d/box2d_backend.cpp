@@ -1,6 +1,7 @@
 // The Box2D 2.4.1 backend: see box2d_backend.hpp for the design (splitting,
-// units, seam, wrap). Box2D 2.4.1 is single threaded; BackendOptions::threads
+// units, seam, wrap). Box2D 2.4.1 is single threaded; the reference's threads option
 // does not apply here.
+#include "physics/blob.hpp"
 #include "physics/box2d/box2d_backend.hpp"
 
 #include <box2d/box2d.h>
@@ -335,7 +336,7 @@ class Box2DBackend final : public Backend {
     b2FixtureDef fd;
     fd.shape = shape;
     const double r = radius_[i];
-    fd.density = float(m_.species[species_[i]].mass / (3.14159265358979323846 * r * r));
+    fd.density = float(m_.species[species_[i]].mass / (kPi * r * r));
     fd.friction = 0.0f;
     fd.restitution = float(m_.restitution);
     fd.restitutionThreshold = 0.0f;  // the default 1 cm/s would make slow impacts stick
@@ -580,7 +581,7 @@ class Box2DBackend final : public Backend {
 
   // Largest overlap / min(D_i, D_j) now, walls with D_i: from the broadphase
   // (which already knows wraps and new ghosts), not from the contact list.
-  double max_overlap() const {
+  double max_overlap() const override {
     OverlapQuery q;
     q.self = this;
     for (std::size_t i = 0; i < body_.size(); ++i) {

@@ -70,6 +70,7 @@
 #include "physics/backend.hpp"
 
 #include <cstdint>
+#include <memory>
 
 namespace trayseg {
 

@@ -4,6 +4,8 @@
 // Units: cgs throughout (cm, g, s).
 #pragma once
 
+#include "physics/model/constants.hpp"
+
 #include <cmath>
 
 namespace trayseg {
@@ -28,7 +30,7 @@ inline double effective_mass(double mi, double mj) {
 // physics.md: L = -ln e, w = sqrt(kn/m_eff) / sqrt(1 + L^2/pi^2),
 // gamma_n = 2 L w / pi, t_c = pi / w.
 inline PairCoefficients pair_coefficients(double kn, double restitution, double m_eff) {
-  const double pi = 3.14159265358979323846;
+  const double pi = kPi;
   const double L = -std::log(restitution);
   PairCoefficients c;
   c.kn = kn;

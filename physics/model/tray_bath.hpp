@@ -12,6 +12,7 @@
 // keeps kT = Gamma/mu exact at any dt and the free-disc response exact.
 #pragma once
 
+#include "physics/model/constants.hpp"
 #include "physics/model/noise.hpp"
 
 #include <array>
@@ -24,7 +25,7 @@ struct TrayDrive {
   double amplitude = 0;  // A (cm)
   double frequency = 0;  // nu (Hz)
 
-  double omega() const { return 2.0 * 3.14159265358979323846 * frequency; }  // w_d (1/s)
+  double omega() const { return 2.0 * kPi * frequency; }  // w_d (1/s)
   // v_tray(t) = A w_d sin(w_d t) (cm/s)
   double velocity(double t) const { return amplitude * omega() * std::sin(omega() * t); }
   // x_tray(t) = -A cos(w_d t) (cm)
@@ -49,8 +50,6 @@ inline FreeResponse free_response(const TrayDrive& d, double tau) {
   r.lag = std::atan2(w, c);
   return r;
 }
-
-constexpr int kSpeciesCount = 2;  // 0 = big (b), 1 = small (s)
 
 class TrayBath {
  public:

@@ -69,7 +69,7 @@ void NeighborList::build(const double* x, const double* y, const double* radius,
         const std::size_t c = std::size_t(yy) * ncx + xs[k];
         for (std::uint32_t p = cell_start_[c]; p < cell_start_[c + 1]; ++p) {
           const std::uint32_t j = cell_items_[p];
-          const double dx = minimum_image(xi - x[j], Lx);
+          const double dx = minimum_image_wrapped(xi - x[j], Lx);
           const double dyv = yi - y[j];
           const double rc = ri + radius[j] + skin;
           out[count] = j;

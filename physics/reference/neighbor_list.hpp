@@ -5,6 +5,8 @@
 // independent of how discs are split among threads.
 #pragma once
 
+#include "physics/model/geometry.hpp"
+
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -32,13 +34,5 @@ class NeighborList {
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
   std::uint64_t builds_ = 0;
 };
-
-// Minimum image along the periodic x axis; |dx| < Lx after a build.
-inline double minimum_image(double dx, double Lx) {
-  const double half = 0.5 * Lx;
-  if (dx > half) return dx - Lx;
-  if (dx < -half) return dx + Lx;
-  return dx;
-}
 
 }  // namespace trayseg

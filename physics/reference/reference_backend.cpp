@@ -13,6 +13,8 @@
 // does the same with its half-step velocity). Drag and noise are exact for
 // a free disc at any dt.
 #include "physics/backend.hpp"
+#include "physics/blob.hpp"
+#include "physics/reference/reference_backend.hpp"
 #include "physics/reference/neighbor_list.hpp"
 #include "physics/reference/tick_histogram.hpp"
 
@@ -176,7 +178,7 @@ constexpr std::size_t kDiscsPerLine = 64 / sizeof(double);
 
 class ReferenceBackend final : public Backend {
  public:
-  ReferenceBackend(const Model& m, const DiscState& init, const BackendOptions& opt)
+  ReferenceBackend(const Model& m, const DiscState& init, const ReferenceOptions& opt)
       : m_(m), opt_(opt), bath_(m.bath()) {
     if (opt.threads < 1) throw std::invalid_argument("threads must be >= 1");
     const std::size_t n = init.size();
@@ -679,7 +681,7 @@ class ReferenceBackend final : public Backend {
     double fx = 0, fy = 0;
     for (const std::uint32_t* p = nl_.begin(i); p != nl_.end(i); ++p) {
       const std::uint32_t j = *p;
-      const double dx = minimum_image(xi - x_[j], Lx);
+      const double dx = minimum_image_wrapped(xi - x_[j], Lx);
       const double dy = yi - y_[j];
       const double rc = ri + radius_[j];
       const double r2 = dx * dx + dy * dy;
@@ -710,13 +712,13 @@ class ReferenceBackend final : public Backend {
     if (fixed_[i]) impulses.push_back({Impulse::Fixed, std::uint32_t(i), fx, fy});
   }
 
-  double max_overlap() const {
+  double max_overlap() const override {
     double worst = 0;
     for (std::size_t i = 0; i < x_.size(); ++i) {
       const double ri = radius_[i];
       for (const std::uint32_t* p = nl_.begin(i); p != nl_.end(i); ++p) {
         const std::uint32_t j = *p;
-        const double dx = minimum_image(x_[i] - x_[j], m_.Lx), dy = y_[i] - y_[j];
+        const double dx = minimum_image_wrapped(x_[i] - x_[j], m_.Lx), dy = y_[i] - y_[j];
         const double d = ri + radius_[j] - std::sqrt(dx * dx + dy * dy);
         if (d > 0) worst = std::max(worst, d / (2.0 * std::min(ri, radius_[j])));
       }
@@ -727,7 +729,7 @@ class ReferenceBackend final : public Backend {
   }
 
   Model m_;
-  BackendOptions opt_;
+  ReferenceOptions opt_;
   TrayBath bath_;
   Doubles x_, y_, vx_, vy_;      // state at the current step (cm, cm/s)
   Doubles xn_, yn_, vxn_, vyn_;  // the second buffer, written by the next step
@@ -769,7 +771,7 @@ class ReferenceBackend final : public Backend {
 }  // namespace
 
 std::unique_ptr<Backend> make_reference_backend(const Model& model, const DiscState& init,
-                                                const BackendOptions& options) {
+                                                const ReferenceOptions& options) {
   return std::make_unique<ReferenceBackend>(model, init, options);
 }
 

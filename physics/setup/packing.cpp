@@ -59,7 +59,7 @@ struct Packer {
       for (const std::uint32_t* p = nl.begin(i); p != nl.end(i); ++p) {
         const std::uint32_t j = *p;
         if (held(i) && held(j)) continue;  // their gap is the caller's
-        const double dx = minimum_image(x[i] - x[j], rq.Lx), dy = y[i] - y[j];
+        const double dx = minimum_image_wrapped(x[i] - x[j], rq.Lx), dy = y[i] - y[j];
         const double rc = r[i] + r[j], r2 = dx * dx + dy * dy;
         if (r2 >= rc * rc) continue;
         const double d = std::sqrt(r2);
@@ -311,7 +311,7 @@ class EventPacker {
         const int xx = (cx + dxc + ncx_) % ncx_;
         for (std::uint32_t j : cells_[std::size_t(yy) * ncx_ + xx]) {
           if (j == i || j == skip) continue;
-          const double dx = minimum_image(x - x_[j], rq_.Lx), dy = y - y_[j], rc = ri + sc * r_[j];
+          const double dx = minimum_image_wrapped(x - x_[j], rq_.Lx), dy = y - y_[j], rc = ri + sc * r_[j];
           if (dx * dx + dy * dy < rc * rc) return false;
         }
       }
@@ -401,7 +401,7 @@ class EventPacker {
     for_neighbours(cell_of_[i], [&](std::uint32_t j) {
       if (j == i) return;
       const double dtj = t_ - tl_[j];
-      const double dx = minimum_image(x_[i] - (x_[j] + vx_[j] * dtj), rq_.Lx);
+      const double dx = minimum_image_wrapped(x_[i] - (x_[j] + vx_[j] * dtj), rq_.Lx);
       const double dy = y_[i] - (y_[j] + vy_[j] * dtj);
       const double R = r_[i] + r_[j];
       const double tau = contact_time(dx, dy, vx_[i] - vx_[j], vy_[i] - vy_[j], sc * R, g_ * R);
@@ -453,7 +453,7 @@ class EventPacker {
       if (e.j >= 0) {
         const std::uint32_t j = std::uint32_t(e.j);
         advance(i); advance(j);
-        const double dx = minimum_image(x_[i] - x_[j], rq_.Lx), dy = y_[i] - y_[j];
+        const double dx = minimum_image_wrapped(x_[i] - x_[j], rq_.Lx), dy = y_[i] - y_[j];
         const double d = std::sqrt(dx * dx + dy * dy), nx = dx / d, ny = dy / d;
         const double sp = g_ * (r_[i] + r_[j]);
         // Normal relative velocity u (> sp: separating faster than the
@@ -524,7 +524,6 @@ PackingResult pack_discs(const PackingRequest& rq) {
     return res;
   }
   const CounterRng rng(rq.seed);
-  constexpr double kPi = 3.14159265358979323846;
   double area = 0, area_true = 0;
   for (std::size_t i = 0; i < n; ++i) {
     area += kPi * p.r_true[i] * p.r_true[i];

@@ -9,6 +9,7 @@
 // Oracles: a refusal is a CheckpointError naming the file (decode) or a
 // std::runtime_error (restore); after a restore that is accepted, ten steps
 // run without a crash. Anything else is a finding.
+#include "physics/reference/reference_backend.hpp"
 #include "physics/box2d/box2d_backend.hpp"
 #include "app/io/checkpoint.hpp"
 #include "app/driver/guard.hpp"
@@ -76,7 +77,7 @@ extern "C" int LLVMFuzzerInitialize(int*, char***) {
   int k = 0;
   for (const bool box : {false, true}) {
     auto b = box ? trayseg::make_box2d_backend(model(1e-3), init, trayseg::Box2DOptions{})
-                 : trayseg::make_reference_backend(model(1e-4), init, trayseg::BackendOptions{});
+                 : trayseg::make_reference_backend(model(1e-4), init, trayseg::ReferenceOptions{});
     b->advance(20);
     trayseg::Checkpoint c;
     c.program_version = trayseg::trayseg_version();
@@ -117,7 +118,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     finding(std::string("not a CheckpointError: ") + e.what());
   }
   static const trayseg::DiscState init = three_discs();
-  auto ref = trayseg::make_reference_backend(model(1e-4), init, trayseg::BackendOptions{});
+  auto ref = trayseg::make_reference_backend(model(1e-4), init, trayseg::ReferenceOptions{});
   offer_blob(*ref, std::vector<std::uint8_t>(data, data + size));
   auto box = trayseg::make_box2d_backend(model(1e-3), init, trayseg::Box2DOptions{});
   offer_blob(*box, std::vector<std::uint8_t>(data, data + size));

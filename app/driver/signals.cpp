@@ -1,0 +1,52 @@
+#include "app/driver/signals.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <csignal>
+
+namespace trayseg {
+
+namespace {
+
+volatile std::sig_atomic_t g_stop_signal = 0;
+
+extern "C" void on_stop_signal(int sig) {
+  if (g_stop_signal != 0) {
+    static const char msg[] = "\ntrayseg: second signal: exiting at once, without a checkpoint\n";
+    [[maybe_unused]] const ssize_t k = ::write(2, msg, sizeof msg - 1);
+    ::_exit(128 + sig);
+  }
+  g_stop_signal = sig;
+  static const char msg[] =
+      "\ntrayseg: signal received: finishing the current step, writing a checkpoint (a second signal exits at once)\n";
+  [[maybe_unused]] const ssize_t k = ::write(2, msg, sizeof msg - 1);
+}
+
+}  // namespace
+
+struct SignalScope::Saved {
+  struct sigaction old_int {}, old_term {};
+};
+
+SignalScope::SignalScope() : saved_(std::make_unique<Saved>()) {
+  g_stop_signal = 0;
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &sa, &saved_->old_int);
+  sigaction(SIGTERM, &sa, &saved_->old_term);
+}
+
+SignalScope::~SignalScope() {
+  sigaction(SIGINT, &saved_->old_int, nullptr);
+  sigaction(SIGTERM, &saved_->old_term, nullptr);
+  g_stop_signal = 0;
+}
+
+int stop_signal() { return g_stop_signal; }
+
+const char* signal_name(int sig) { return sig == SIGINT ? "SIGINT" : sig == SIGTERM ? "SIGTERM" : "a signal"; }
+
+}  // namespace trayseg

@@ -1,0 +1,29 @@
+// SIGINT and SIGTERM while a command runs: the first asks every running
+// Simulation that honours signals to stop at its next look (its chunks
+// take about 0.2 s of wall time); a second exits at once (128 + signal).
+#pragma once
+
+#include <memory>
+
+namespace trayseg {
+
+// Installs the handlers for its lifetime and restores the previous ones.
+class SignalScope {
+ public:
+  SignalScope();
+  ~SignalScope();
+  SignalScope(const SignalScope&) = delete;
+  SignalScope& operator=(const SignalScope&) = delete;
+
+ private:
+  struct Saved;
+  std::unique_ptr<Saved> saved_;
+};
+
+// The signal received since the scope was installed, or 0.
+int stop_signal();
+
+// "SIGINT", "SIGTERM", or "a signal".
+const char* signal_name(int sig);
+
+}  // namespace trayseg
