@@ -254,8 +254,11 @@ TEST_P(Box2DNoise, TemperaturePerSpecies) {
   m.Lx = m.Ly = 200.0;
   m.seed = 4321;
   DiscState d;
+  // Rows 3 cm apart from y = 26.5 cm: over the run a disc diffuses about
+  // 10 cm (D = kT/mu = 1.7 cm^2/s), so the walls, which this test is not
+  // about, stay out of reach.
   for (int k = 0; k < c.big + c.small; ++k)
-    add_disc(d, k < c.big ? 0 : 1, 0.01, 2.0 + 4.0 * (k % 50), 2.0 + 4.0 * (k / 50), 0.0, 0.0);
+    add_disc(d, k < c.big ? 0 : 1, 0.01, 2.0 + 4.0 * (k % 50), 26.5 + 3.0 * (k / 50), 0.0, 0.0);
   auto b = box2d(m, d);
   const double tau[2] = {m.species[0].mass / m.species[0].drag, m.species[1].mass / m.species[1].drag};
   const double tau_slow = c.big > 0 ? tau[0] : tau[1];
@@ -291,7 +294,7 @@ TEST_P(Box2DNoise, TemperaturePerSpecies) {
 }
 
 INSTANTIATE_TEST_SUITE_P(BothSpecies, Box2DNoise,
-                         ::testing::Values(NoiseCase{1e-2, 2000, 500, 5.0}, NoiseCase{1e-3, 0, 1000, 40.0}));
+                         ::testing::Values(NoiseCase{1e-2, 2000, 500, 6.0}, NoiseCase{1e-3, 0, 1000, 40.0}));
 
 // ---------------------------------------------------------------------------
 // The periodic seam.

@@ -37,7 +37,7 @@ struct Model {
   double kn = 2e5;          // contact spring constant (g/s^2)
   double restitution = 0.8; // normal restitution e, all pairs and walls (1)
   double Gamma = 0.2;       // noise strength (g^2 cm^2 s^-3)
-  NoiseDistribution noise_distribution = NoiseDistribution::Gaussian;  // of the unit-variance variates (no unit)
+  NoiseDistribution noise_distribution = NoiseDistribution::Uniform;  // of the unit-variance variates (no unit), as the scenario default
   double dt = 6e-6;         // time step (s)
   std::uint64_t seed = 1;   // keys every random number (integer, no unit)
   std::array<TrayBath::SpeciesParams, kSpeciesCount> species{{{1.0, 0.28}, {0.03, 0.34}}};  // mass (g), drag (g/s)
