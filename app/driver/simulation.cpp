@@ -27,19 +27,35 @@ std::uint64_t steps_of(double seconds, double dt) {
   return std::uint64_t(std::llround(n));
 }
 
-Cadence::Cadence(double interval, double dt) : every_(std::max<std::uint64_t>(1, steps_of(interval, dt))) {}
+Cadence::Cadence(double interval, double dt) {
+  (void)steps_of(interval, dt);  // refuses what cannot be counted in steps
+  ratio_ = std::max(1.0, interval / dt);  // an interval below one step samples every step
+}
 
 Cadence Cadence::every_steps(std::uint64_t steps) {
   Cadence c;
-  c.every_ = steps;
+  c.ratio_ = double(steps);
   return c;
 }
 
+std::uint64_t Cadence::step_of(std::uint64_t k) const { return std::uint64_t(std::llround(double(k) * ratio_)); }
+
 std::uint64_t Cadence::next_after(std::uint64_t step) const {
-  return every_ == 0 ? kNever : (step / every_ + 1) * every_;
+  if (ratio_ <= 0) return kNever;
+  // A first guess, then the exact answer by comparing grid steps.
+  std::uint64_t k = std::uint64_t(std::floor(double(step) / ratio_));
+  while (k > 0 && step_of(k) > step) --k;
+  while (step_of(k) <= step) ++k;
+  return step_of(k);
 }
 
-bool Cadence::due(std::uint64_t step) const { return every_ > 0 && step % every_ == 0; }
+bool Cadence::due(std::uint64_t step) const {
+  if (ratio_ <= 0) return false;
+  const std::uint64_t k = std::uint64_t(std::llround(double(step) / ratio_));
+  for (std::uint64_t j = k > 0 ? k - 1 : 0; j <= k + 1; ++j)
+    if (step_of(j) == step) return true;
+  return false;
+}
 
 int Outcome::exit_code() const {
   switch (status) {

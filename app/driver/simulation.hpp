@@ -36,21 +36,25 @@ constexpr std::uint64_t kNever = std::numeric_limits<std::uint64_t>::max();
 // or too large count.
 std::uint64_t steps_of(double seconds, double dt);
 
-// Sample steps at a fixed interval of simulated time: every
-// max(1, steps_of(interval, dt)) steps, from step 0.
+// Sample steps at a fixed interval of simulated time, on an exact grid:
+// sample k falls on step round(k * interval / dt), k = 0, 1, 2, ..., so the
+// k-th sample is within dt/2 of k * interval however many there are (a
+// fixed number of steps between samples would drift when the interval is
+// not a whole number of steps: 0.1 s at dt = 6e-6 s is 16666.7 steps).
 class Cadence {
  public:
   Cadence() = default;  // never
-  Cadence(double interval, double dt);
+  Cadence(double interval, double dt);  // interval >= dt (s)
   static Cadence every_steps(std::uint64_t steps);
   // The first sample step after `step`, or kNever.
   std::uint64_t next_after(std::uint64_t step) const;
   bool due(std::uint64_t step) const;
-  bool active() const { return every_ > 0; }
-  double interval(double dt) const { return double(every_) * dt; }  // (s) as sampled
+  bool active() const { return ratio_ > 0; }
+  double steps_per_sample() const { return ratio_; }  // interval / dt (steps)
 
  private:
-  std::uint64_t every_ = 0;  // steps between samples; 0 = never
+  std::uint64_t step_of(std::uint64_t k) const;  // the step of sample k
+  double ratio_ = 0;  // interval / dt (steps); 0 = never
 };
 
 // What an observer sees at a stop.
