@@ -416,5 +416,24 @@ TEST(ReliabilityCli, Box2DResumeContinuesTheRun) {
   fs::remove_all(dir);
 }
 
+// SIGINT while the initial state is packed (the glass point at total 0.88
+// takes seconds to pack): the command ends at once with exit 130 and says
+// so on stderr; the output folder was never made. Before, it exited 130 in
+// silence.
+TEST(ReliabilityCli, SignalWhilePackingSaysSoAndWritesNothing) {
+  const fs::path dir = fresh_dir("packing_signal");
+  Child c({"run", std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/glass.toml", "--out", (dir / "out").string(),
+           "--no-video"},
+          dir / "log");
+  ASSERT_TRUE(wait_for(c, [&] { return read_file(dir / "log").find("packing") != std::string::npos; }));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(c.running()) << "packing ended before the signal: " << read_file(dir / "log");
+  c.signal(SIGINT);
+  EXPECT_EQ(c.wait(30), 130);
+  const std::string log = read_file(dir / "log");
+  EXPECT_NE(log.find("trayseg: interrupted while preparing the run"), std::string::npos) << log;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+}
+
 }  // namespace
 }  // namespace trayseg::test

@@ -127,9 +127,9 @@ struct Ending {
 // state goes to failure_state.lammpstrj and the last good state to a
 // checkpoint from which `trayseg resume` meets the failure again; on a
 // signal, a checkpoint of the state now.
-void conclude(const Session& ss, const Outcome& r, Simulation& sim, Outputs& o, Checkpointer& ck, Ending& e) {
+void conclude(const Session& ss, const Outcome& r, Simulation& sim, Checkpointer& ck, Ending& e) {
   const Model& m = sim.model();
-  const std::string& name = sim.backend().name();
+  const std::string name = sim.backend().name();
   if (r.status == Outcome::Status::Stopped) {
     e.status = kExitFailure;
     e.failure = r.message;
@@ -279,7 +279,7 @@ int execute(Session& ss) {
       ck.keep_good();
       r = sim.run_until(total);
     }
-    conclude(ss, r, sim, o, ck, e);
+    conclude(ss, r, sim, ck, e);
   } catch (const std::exception& ex) {
     e.status = kExitFailure;
     e.failure = std::string("the run stopped on an error at step ") + std::to_string(sim.step()) + ": " + ex.what();
@@ -318,21 +318,17 @@ int execute(Session& ss) {
   return e.status;
 }
 
-}  // namespace
-
-int run_command(const RunOptions& o) {
-  using clock = std::chrono::steady_clock;
-  // 1. Everything that can refuse the input happens before the folder exists.
-  Session ss;
-  ss.out = o.out.empty() ? fs::path("runs") / fs::path(o.scenario).stem() : fs::path(o.out);
-  ss.progress = o.progress;
-  ss.video = o.video;
-  ss.force = o.force;
-  const auto t_init = clock::now();
+// The scenario, the initial state and the backend of a fresh run: every
+// refusal (exit 2) happens here, before the folder exists. Nothing is
+// written yet, so a signal while the initial state is packed ends the
+// command at once, with a word.
+int prepare(const RunOptions& o, Session& ss) {
+  const ExitOnSignal quit("interrupted while preparing the run (packing the initial state); nothing was written");
   try {
     ss.s = load_for_output(o.scenario, o.overrides, ss.out, o.force);
     // A dense start takes seconds to pack: say what is happening.
-    if (ss.progress && ss.s.init_kind != "file") std::cerr << "packing the initial state (init.kind = " << ss.s.init_kind << ")\n";
+    if (ss.progress && ss.s.init_kind != "file")
+      std::cerr << "packing the initial state (init.kind = " << ss.s.init_kind << ")\n";
     ss.init = build_initial_state(ss.s);
     // An initial state the guard refuses (a hostile init.file) is bad input.
     const std::string name = ss.s.backend;
@@ -345,6 +341,21 @@ int run_command(const RunOptions& o) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
   }
+  return kExitOk;
+}
+
+}  // namespace
+
+int run_command(const RunOptions& o) {
+  using clock = std::chrono::steady_clock;
+  // 1. Everything that can refuse the input happens before the folder exists.
+  Session ss;
+  ss.out = o.out.empty() ? fs::path("runs") / fs::path(o.scenario).stem() : fs::path(o.out);
+  ss.progress = o.progress;
+  ss.video = o.video;
+  ss.force = o.force;
+  const auto t_init = clock::now();
+  if (const int refused = prepare(o, ss)) return refused;
   ss.init_seconds = std::chrono::duration<double>(clock::now() - t_init).count();
   ss.scenario_source = ss.s.source;
   ss.scenario_toml = ss.s.to_toml();

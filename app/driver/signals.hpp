@@ -20,6 +20,22 @@ class SignalScope {
   std::unique_ptr<Saved> saved_;
 };
 
+// While it lives, SIGINT and SIGTERM write "trayseg: <message>" to stderr
+// and exit at once with 128 + the signal: for work done before any output
+// exists (packing an initial state), where there is nothing to save.
+// `message` must outlive the scope.
+class ExitOnSignal {
+ public:
+  explicit ExitOnSignal(const char* message);
+  ~ExitOnSignal();
+  ExitOnSignal(const ExitOnSignal&) = delete;
+  ExitOnSignal& operator=(const ExitOnSignal&) = delete;
+
+ private:
+  struct Saved;
+  std::unique_ptr<Saved> saved_;
+};
+
 // The signal received since the scope was installed, or 0.
 int stop_signal();
 
