@@ -98,7 +98,6 @@ class TrayBath {
   }
 
   const TrayDrive& drive() const { return drive_; }
-  const FreeResponse& response(int species) const { return response_[species]; }
   double dt() const { return dt_; }
   bool noise_on() const { return noise_on_; }
 
