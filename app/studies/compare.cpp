@@ -11,6 +11,8 @@
 #include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"
 #include "app/driver/run_observers.hpp"
+#include "app/driver/guard.hpp"
+#include "app/driver/simulation.hpp"
 #include "app/io/output_folder.hpp"
 #include "app/io/summary.hpp"
 #include "app/setup/initial_state.hpp"
@@ -74,11 +76,11 @@ double floor_two_digits(double v) {
   return r;
 }
 
-// One backend on its own thread: advance to a target step, then read the state.
+// One backend's Simulation on its own thread: run_until a target step,
+// which the driver's guard checks there.
 class Lane {
  public:
-  explicit Lane(std::unique_ptr<Backend> b) : backend_(std::move(b)) {
-    backend_->read_state(state_);
+  Lane(std::unique_ptr<Backend> b, const SimulationOptions& so) : sim_(std::move(b), so) {
     thread_ = std::thread([this] { loop(); });
   }
   Lane(const Lane&) = delete;
@@ -91,7 +93,9 @@ class Lane {
     cv_.notify_all();
     thread_.join();
   }
-  void start(std::uint64_t target) {
+  // The first frame (Simulation::start), on the calling thread, before any go().
+  Outcome start() { return sim_.start(); }
+  void go(std::uint64_t target) {
     {
       std::lock_guard<std::mutex> lk(mu_);
       target_ = target;
@@ -99,7 +103,8 @@ class Lane {
     }
     cv_.notify_all();
   }
-  void wait() {
+  // The outcome of the last go(); rethrows an exception of the lane's thread.
+  Outcome wait() {
     std::unique_lock<std::mutex> lk(mu_);
     cv_.wait(lk, [&] { return !pending_; });
     if (error_) {
@@ -107,11 +112,13 @@ class Lane {
       error_ = nullptr;
       std::rethrow_exception(e);
     }
+    return outcome_;
   }
   // Only while the lane is idle (after wait()).
-  const DiscState& state() const { return state_; }
-  Backend& backend() { return *backend_; }
-  double seconds() const { return seconds_; }
+  Simulation& sim() { return sim_; }
+  const DiscState& state() const { return sim_.state(); }
+  Backend& backend() { return sim_.backend(); }
+  double seconds() const { return sim_.wall_seconds(); }
 
  private:
   void loop() {
@@ -122,31 +129,28 @@ class Lane {
       const std::uint64_t target = target_;
       lk.unlock();
       std::exception_ptr err;
+      Outcome r;
       try {
-        const auto t0 = Clock::now();
-        const std::uint64_t now = backend_->step_count();
-        if (target > now) backend_->advance(target - now);
-        backend_->read_state(state_);
-        seconds_ += seconds_since(t0);
+        r = sim_.run_until(target);
       } catch (...) {
         err = std::current_exception();
       }
       lk.lock();
+      outcome_ = r;
       error_ = err;
       pending_ = false;
       cv_.notify_all();
     }
   }
 
-  std::unique_ptr<Backend> backend_;
-  DiscState state_;
+  Simulation sim_;
   std::thread thread_;
   std::mutex mu_;
   std::condition_variable cv_;
   std::uint64_t target_ = 0;
   bool pending_ = false, quit_ = false;
+  Outcome outcome_;
   std::exception_ptr error_;
-  double seconds_ = 0;  // wall time in advance() + read_state() (s)
 };
 
 // Observables of one backend at one sample.
@@ -568,8 +572,15 @@ int compare_command(const CompareOptions& o) {
     init = build_initial_state(s);
     check_initial_state(sr, init, "reference");
     check_initial_state(sb, init, "box2d");
-    ref = std::make_unique<Lane>(make_backend(sr, init, 1));
-    b2d = std::make_unique<Lane>(make_backend(sb, init, 1));
+    // As `trayseg run`: the guard of the run (app/driver/guard.hpp) on both.
+    SimulationOptions so;
+    so.guard = guard_limits(s.init_max_overlap);
+    for (const Scenario* x : {&sr, &sb}) {
+      std::unique_ptr<Backend> b = make_backend(*x, init, 1);
+      if (const auto t = check_overlap(init, b->model(), b->name(), b->take_diagnostics().max_overlap, so.guard))
+        refuse_initial_state(*x, init, b->name(), *t);
+      (x == &sr ? ref : b2d) = std::make_unique<Lane>(std::move(b), so);
+    }
   } catch (const ScenarioError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
@@ -581,6 +592,7 @@ int compare_command(const CompareOptions& o) {
 
   int status = kExitOk;
   std::string failure;
+  nlohmann::ordered_json failure_j;
   try {
     // 2. Outputs.
     fs::create_directories(out);
@@ -689,39 +701,50 @@ int compare_command(const CompareOptions& o) {
       return x;
     };
 
-    take_sample(0);
-    if (video.is_open()) render_pair(0);
-    if (overlay_on) render_overlay(0, position_difference(ref->state(), b2d->state(), Lx));
+    // Ends the comparison as a run ends: the first backend (in simulated
+    // time) whose outcome is not ok gives the message and the exit code.
+    auto failed = [&](Lane& lane, const Outcome& r) {
+      if (r.ok()) return false;
+      status = r.exit_code();
+      failure = r.message;
+      if (r.status == Outcome::Status::Stopped) {
+        const GuardTrip& t = *r.trip;
+        failure_j = {{"disc", t.disc}, {"dump_id", t.disc + 1}, {"step", r.step}, {"time", r.time},
+                     {"backend", lane.backend().name()}, {"what", t.what}, {"likely_cause", t.cause}};
+      } else {
+        failure_j = {{"step", r.step}, {"time", r.time}, {"backend", lane.backend().name()}, {"what", r.message}};
+      }
+      return true;
+    };
+    auto either_failed = [&](const Outcome& a, const Outcome& b) {
+      if (!a.ok() && (b.ok() || a.time <= b.time)) return failed(*ref, a);
+      return failed(*b2d, b);
+    };
+
+    if (!either_failed(ref->start(), b2d->start())) take_sample(0);
+    if (status == kExitOk && video.is_open()) render_pair(0);
+    if (status == kExitOk && overlay_on) render_overlay(0, position_difference(ref->state(), b2d->state(), Lx));
 
     Progress progress(o.progress);
     const auto t0 = Clock::now();
     std::uint64_t step = 0;
-    while (step < total) {
+    while (status == kExitOk && step < total) {
       auto next_multiple = [&](std::uint64_t every) { return (step / every + 1) * every; };
       std::uint64_t next = std::min(total, next_multiple(series_every));
       if (video.is_open()) next = std::min(next, next_multiple(frame_every));
       if (overlay_on) next = std::min(next, next_multiple(overlay_every));
-      ref->start(next);
-      b2d->start(next);
-      ref->wait();
-      b2d->wait();
+      ref->go(next);
+      b2d->go(next);
+      const Outcome ra = ref->wait(), rb = b2d->wait();
+      if (either_failed(ra, rb)) break;
       step = next;
-      if (step % series_every == 0 || step == total) {
-        const Sample& x = take_sample(step);
-        if (!std::isfinite(x.ref.ke) || !std::isfinite(x.b2d.ke)) {
-          failure = std::string("the kinetic energy of the ") +
-                    (std::isfinite(x.ref.ke) ? "Box2D" : "reference") +
-                    " backend is not finite at t = " + std::to_string(x.t) + " s";
-          status = kExitFailure;
-        }
-      }
+      if (step % series_every == 0 || step == total) take_sample(step);
       if (video.is_open() && step % frame_every == 0) render_pair(step);
       if (overlay_on && step % overlay_every == 0) {
         render_overlay(step, position_difference(ref->state(), b2d->state(), Lx));
         if (std::isfinite(t_decor)) overlay_on = false;  // the early phase is over
       }
       progress.update(double(step) * dt, s.duration, seconds_since(t0), 2.0 * double(step) * double(n));
-      if (status != kExitOk) break;
     }
     const double wall = seconds_since(t0);
     progress.finish(double(step) * dt, s.duration, wall, 2.0 * double(step) * double(n));
@@ -758,7 +781,10 @@ int compare_command(const CompareOptions& o) {
     j["scenario"] = s.source;
     j["overrides"] = o.overrides;
     j["status"] = status == kExitOk ? "completed" : "failed";
-    if (!failure.empty()) j["failure"] = failure;
+    if (!failure.empty()) {
+      j["failure"] = failure;
+      j["failure_details"] = failure_j;
+    }
     j["discs"] = n;
     j["count_big"] = std::count(init.species.begin(), init.species.end(), 0);
     j["count_small"] = std::count(init.species.begin(), init.species.end(), 1);
@@ -865,7 +891,8 @@ int compare_command(const CompareOptions& o) {
     if (!failure.empty()) std::cerr << "error: " << failure << "\n";
     std::cerr << "decorrelation (mean |dr| > " << o.threshold << " D_b): "
               << (std::isfinite(t_decor) ? exact_text(t_decor) + " s" : std::string("not reached")) << "\n";
-    std::cerr << "wrote " << out.string() << "/{compare.csv,compare.json,compare.png,scenario.toml"
+    std::cerr << (status == kExitOk ? "wrote " : "partial outputs (status \"failed\" in compare.json): ")
+              << out.string() << "/{compare.csv,compare.json,compare.png,scenario.toml"
               << (codec.empty() ? "" : ",compare.mp4") << (overlay_codec.empty() ? "" : ",compare_overlay.mp4")
               << "}\n";
   } catch (const std::exception& e) {
