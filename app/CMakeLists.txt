@@ -20,6 +20,9 @@ add_library(trayseg_app STATIC
   studies/analyze.cpp
   studies/bench.cpp
   studies/compare.cpp
+  studies/compare_lanes.cpp
+  studies/compare_report.cpp
+  studies/compare_video.cpp
   studies/depletion.cpp
   studies/export_lammps.cpp
   studies/lammps_peer.cpp

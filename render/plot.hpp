@@ -11,9 +11,12 @@ namespace trayseg {
 struct PlotResult {
   bool ok = false;
   std::string message;  // why not, if not
+  std::string output;   // what gnuplot printed (its warnings and errors)
 };
 
-// Writes `script` to dir/name.gp and runs gnuplot on it inside dir.
+// Writes `script` to dir/name.gp (a checked write) and runs gnuplot on it
+// inside dir; gnuplot's output is kept in PlotResult::output, not printed.
+// Without gnuplot (or when it fails) the script is still there to rerun.
 PlotResult gnuplot_figure(const std::filesystem::path& dir, const std::string& name, const std::string& script);
 
 }  // namespace trayseg

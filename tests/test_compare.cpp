@@ -149,7 +149,7 @@ TEST(Compare, ShortRunWritesEveryOutput) {
   o.progress = false;
   ASSERT_EQ(compare_command(o), kExitOk);
   for (const char* f : {"compare.csv", "compare.json", "compare.mp4", "compare_overlay.mp4",
-                        "compare.png", "scenario.toml"})
+                        "compare.gp", "compare.png", "scenario.toml"})
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
 
   const Csv c = read_csv(out / "compare.csv");
@@ -201,7 +201,9 @@ TEST(Compare, ShortRunWritesEveryOutput) {
   std::ifstream(out / "compare.json") >> j;
   EXPECT_EQ(j["status"], "completed");
   EXPECT_EQ(j["discs"], 124);
-  EXPECT_EQ(j["steps"], 2000);
+  EXPECT_EQ(j["backends"]["reference"]["steps"], 2000);
+  EXPECT_EQ(j["backends"]["box2d"]["steps"], 2000);
+  EXPECT_EQ(j["simulated_time"], 0.5);
   EXPECT_EQ(j["time_step"]["dt"], 2.5e-4);
   EXPECT_EQ(j["time_step"]["box2d_dt"], 1e-3);
   EXPECT_EQ(j["time_step"]["capped"], true);
@@ -234,6 +236,9 @@ TEST(Compare, ShortRunWritesEveryOutput) {
     EXPECT_EQ(frames, j["outputs"][key]["frames"].get<int>()) << f;
     EXPECT_GT(frames, 1) << f;
   }
+  // compare.png is gnuplot's drawing of compare.csv with compare.gp.
+  EXPECT_EQ(j["outputs"]["plot"], "compare.png");
+  EXPECT_EQ(j["outputs"]["plot_script"], "compare.gp");
   const cv::Mat png = cv::imread((out / "compare.png").string());
   ASSERT_FALSE(png.empty());
   EXPECT_EQ(png.cols, 1200);

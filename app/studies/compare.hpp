@@ -14,10 +14,14 @@
 // the cap and whether it was applied. A smaller common step is chosen with
 // --set box2d.dt=...
 //
-// The two backends run concurrently, one std::thread each (one core each, the
-// reference with one worker thread), in lock-step chunks up to each sample or
-// frame time; everything else (analysis, drawing, files) runs on the calling
-// thread while both wait.
+// Each backend runs in its own trayseg::Simulation (app/driver/simulation.hpp)
+// on its own std::thread (one core each, the reference with one worker
+// thread), in lock-step up to each common stop (a sample or a video frame);
+// everything else (analysis, drawing, files) runs on the calling thread while
+// both wait. The driver's guard checks both: a blow-up of either ends compare
+// as it ends `trayseg run` (the same "error: " message, exit code 1,
+// compare.json status "failed" with the message and its fields, the outputs
+// written so far closed).
 //
 // Outputs in DIR (default runs/compare_<scenario name>):
 //   compare.csv   one row per run.series_interval (t = 0 included):
@@ -46,11 +50,14 @@
 //                 frame per overlay_speedup / video.fps of simulated time
 //                 (default 0.25: quarter speed), from t = 0 to the first frame
 //                 after the first sample past the decorrelation threshold
-//   compare.png   the curves over time: position difference (mean and max,
-//                 log y, threshold and decorrelation time marked), kT ratio,
-//                 order parameter and m* of both backends
+//   compare.png   drawn by gnuplot from compare.csv with compare.gp (written
+//                 beside it; redraw with `gnuplot compare.gp` in DIR): position
+//                 difference (mean and max, log y, threshold and decorrelation
+//                 time marked), kT ratio, order parameter and m* of both
+//                 backends. Without gnuplot: a warning, compare.gp and no PNG
 //   scenario.toml the resolved scenario (run.dt = box2d.dt = the common step;
 //                 run.backend is set per backend)
+//   failure_state.lammpstrj  after a guard stop: the state it refused
 #pragma once
 
 #include "app/io/scenario.hpp"
@@ -85,8 +92,20 @@ constexpr double kCompareCapFactor = 0.5;  // cap = this x reference_limit, 2 di
 
 CompareTimeStep compare_time_step(const Scenario& s);
 
-// Exit codes as run_command: 0 done, 1 the run failed (NaN, I/O), 2 bad input
-// (refused before any folder is made).
+// The steps a comparison runs its backends at.
+struct CompareSteps {
+  bool same_step = true;
+  double reference_dt = 0;  // (s)
+  double box2d_dt = 0;      // (s)
+  CompareTimeStep common;   // the one-step rule and its numbers
+};
+
+// Throws ScenarioError when the scenario does not allow the comparison.
+CompareSteps compare_steps(const Scenario& s);
+
+// Exit codes as run_command: 0 done, 1 a backend was stopped by the guard or
+// an error (I/O), 2 bad input (refused before any folder is made), 128 +
+// signal when interrupted.
 int compare_command(const CompareOptions& options);
 
 }  // namespace trayseg
