@@ -1,7 +1,9 @@
-// `trayseg compare`: a short run writes every output with the expected
-// columns and rows; at t = 0 both backends hold the shared initial state; the
-// per-disc difference grows and stays finite; the videos are H.264; bad input
-// is refused (exit 2) before any folder exists.
+// `trayseg compare`: the steps of both modes; a short --same-step run writes
+// every output with the expected columns and rows; at t = 0 both backends
+// hold the shared initial state; the per-disc difference grows and stays
+// finite; the videos are H.264; the default mode runs each backend at its
+// own step and samples both at common times; bad input is refused (exit 2)
+// before any folder exists.
 #include "physics/analysis/analysis.hpp"
 #include "physics/box2d/box2d_backend.hpp"
 #include "app/studies/compare.hpp"
@@ -113,6 +115,32 @@ TEST(Compare, TimeStepIsBox2DsCappedByTheReference) {
   EXPECT_EQ(u.dt, 1e-4);
 }
 
+TEST(Compare, OwnStepsAreRunDtAndBox2DsStep) {
+  const Scenario s = load_scenario(kStripes, {});
+  const CompareSteps c = compare_steps(s, false);
+  EXPECT_FALSE(c.same_step);
+  EXPECT_EQ(c.reference_dt, 6e-6);  // the scenario's run.dt
+  EXPECT_EQ(c.box2d_dt, 1e-3);      // Box2D's automatic step
+  EXPECT_TRUE(c.box2d_automatic);
+  EXPECT_FALSE(c.one_noise_history());
+  // At the recommended limit, and Box2D's own step when set.
+  const CompareSteps d = compare_steps(load_scenario(kStripes, {"run.dt=2.5e-5", "box2d.dt=5e-4"}), false);
+  EXPECT_EQ(d.reference_dt, kCompareReferenceMaxDt);
+  EXPECT_EQ(d.box2d_dt, 5e-4);
+  EXPECT_FALSE(d.box2d_automatic);
+  // Equal steps: one noise history even in this mode.
+  EXPECT_TRUE(compare_steps(load_scenario(kStripes, {"run.dt=2.5e-5", "box2d.dt=2.5e-5"}), false).one_noise_history());
+  // Above the recommended reference step: refused.
+  EXPECT_THROW(compare_steps(load_scenario(kStripes, {"run.dt=2.6e-5"}), false), ScenarioError);
+  EXPECT_THROW(compare_steps(load_scenario(kStripes, {"run.dt=2.5e-4"}), false), ScenarioError);
+  // --same-step: both at the common step, whatever run.dt is.
+  const CompareSteps e = compare_steps(load_scenario(kStripes, {"run.dt=2.5e-4"}), true);
+  EXPECT_TRUE(e.same_step);
+  EXPECT_EQ(e.reference_dt, 2.5e-4);
+  EXPECT_EQ(e.box2d_dt, 2.5e-4);
+  EXPECT_TRUE(e.one_noise_history());
+}
+
 TEST(Compare, BothBackendsStartFromTheSharedInitialState) {
   Scenario s = load_scenario(kStripes, {"tray.Lx=10", "tray.Ly=10"});
   const DiscState init = build_initial_state(s);
@@ -140,13 +168,14 @@ TEST(Compare, BothBackendsStartFromTheSharedInitialState) {
   EXPECT_LE(p.max, std::sqrt(2.0) * ulp);
 }
 
-TEST(Compare, ShortRunWritesEveryOutput) {
+TEST(Compare, SameStepShortRunWritesEveryOutput) {
   const fs::path out = fresh_dir("compare");
   CompareOptions o;
   o.scenario = kStripes;
   o.overrides = kSmall;
   o.out = out.string();
   o.progress = false;
+  o.same_step = true;
   ASSERT_EQ(compare_command(o), kExitOk);
   for (const char* f : {"compare.csv", "compare.json", "compare.mp4", "compare_overlay.mp4",
                         "compare.gp", "compare.png", "scenario.toml"})
@@ -200,6 +229,11 @@ TEST(Compare, ShortRunWritesEveryOutput) {
   nlohmann::json j;
   std::ifstream(out / "compare.json") >> j;
   EXPECT_EQ(j["status"], "completed");
+  EXPECT_EQ(j["mode"], "same_step");
+  EXPECT_EQ(j["noise_histories"], 1);
+  EXPECT_EQ(j["decorrelation"]["meaningful"], true);
+  EXPECT_EQ(j["time_step"]["reference_degraded"], true);  // 2.5e-4 s > 2.5e-5 s
+  EXPECT_EQ(j["sample_times"]["max_offset_between_backends"], 0.0);
   EXPECT_EQ(j["discs"], 124);
   EXPECT_EQ(j["backends"]["reference"]["steps"], 2000);
   EXPECT_EQ(j["backends"]["box2d"]["steps"], 2000);
@@ -246,6 +280,57 @@ TEST(Compare, ShortRunWritesEveryOutput) {
   fs::remove_all(out);
 }
 
+// Default mode on the small tray: the reference at run.dt = 6e-6 s, Box2D at
+// its automatic 1e-3 s, sampled at t_k = 0.05 k (8333.3 reference steps: each
+// sample within dt/2 of t_k).
+TEST(Compare, OwnStepsSampleBothAtCommonTimes) {
+  const fs::path out = fresh_dir("compare_own");
+  CompareOptions o;
+  o.scenario = kStripes;
+  o.overrides = kSmall;
+  o.out = out.string();
+  o.progress = false;
+  ASSERT_EQ(compare_command(o), kExitOk);
+  for (const char* f : {"compare.csv", "compare.json", "compare.mp4", "compare.gp", "compare.png", "scenario.toml"})
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+  EXPECT_FALSE(fs::exists(out / "compare_overlay.mp4"));  // two noise histories: no overlay
+  const Csv c = read_csv(out / "compare.csv");
+  ASSERT_EQ(c.rows.size(), 11u);
+  for (std::size_t k = 0; k < c.rows.size(); ++k) EXPECT_NEAR(c.rows[k][0], 0.05 * double(k), 1e-12) << "row " << k;
+  EXPECT_LE(c.rows[0][c.col("dr_max_Db")], 1e-15);  // one initial state
+  nlohmann::json j;
+  std::ifstream(out / "compare.json") >> j;
+  EXPECT_EQ(j["status"], "completed");
+  EXPECT_EQ(j["mode"], "own_steps");
+  EXPECT_EQ(j["noise_histories"], 2);
+  EXPECT_EQ(j["time_step"]["reference_dt"], 6e-6);
+  EXPECT_EQ(j["time_step"]["box2d_dt"], 1e-3);
+  EXPECT_EQ(j["time_step"]["reference_dt_limit"], 2.5e-5);
+  EXPECT_EQ(j["backends"]["reference"]["model_dt"], 6e-6);
+  EXPECT_EQ(j["backends"]["box2d"]["model_dt"], 1e-3);
+  EXPECT_EQ(j["backends"]["reference"]["steps"], steps_of(0.5, 6e-6));  // 83333
+  EXPECT_EQ(j["backends"]["box2d"]["steps"], 500);
+  // The reference's samples lie off t_k by up to dt/2 (0.05 / 6e-6 is not whole), Box2D's on it.
+  const double off_r = j["sample_times"]["max_offset_reference"], off_b = j["sample_times"]["max_offset_box2d"];
+  EXPECT_GT(off_r, 0.0);
+  EXPECT_LE(off_r, 0.5 * 6e-6);
+  EXPECT_LE(off_b, 1e-15);
+  EXPECT_EQ(j["sample_interval"], 0.05);
+  // No decorrelation time: it means nothing with two noise histories.
+  EXPECT_EQ(j["decorrelation"]["meaningful"], false);
+  EXPECT_FALSE(j["decorrelation"].contains("time"));
+  EXPECT_FALSE(j["decorrelation"].contains("threshold_Db"));
+  EXPECT_EQ(j["statistics"]["window"]["from"], 0.25);  // the second half
+  EXPECT_EQ(j["statistics"]["window"]["samples"], 6);
+  EXPECT_FALSE(j["outputs"].contains("overlay_video"));
+  // scenario.toml holds both steps: `trayseg run` of it runs the reference as compare did.
+  const Scenario back = load_scenario((out / "scenario.toml").string(), {});
+  EXPECT_EQ(back.dt, 6e-6);
+  EXPECT_EQ(back.box2d_dt, 1e-3);
+  EXPECT_EQ(back.backend, "reference");
+  fs::remove_all(out);
+}
+
 TEST(Compare, RefusesANonEmptyFolderWithoutForce) {
   const fs::path out = fresh_dir("compare_busy");
   fs::create_directories(out);
@@ -276,6 +361,10 @@ TEST(Compare, BadInputMakesNoFolder) {
   o.threshold = 0;
   EXPECT_EQ(compare_command(o), kExitBadInput);
   o.threshold = 0.5;
+  o.overrides = {"run.dt=1e-4"};  // above the recommended reference step
+  EXPECT_EQ(compare_command(o), kExitBadInput);
+  o.overrides = kSmall;
+  o.threshold = 0.5;
   o.scenario = kStripes + ".missing";
   EXPECT_EQ(compare_command(o), kExitBadInput);
   EXPECT_FALSE(fs::exists(out));
@@ -283,6 +372,7 @@ TEST(Compare, BadInputMakesNoFolder) {
   const std::string dir = " --out '" + out.string() + "'";
   EXPECT_EQ(run_binary("compare '" + kStripes + "' --set tray.Ly=0" + dir), 2);
   EXPECT_EQ(run_binary("compare '" + kStripes + "' --threshold -1" + dir), 2);
+  EXPECT_EQ(run_binary("compare '" + kStripes + "' --set run.dt=1e-4" + dir), 2);
   EXPECT_EQ(run_binary("compare" + dir), 2);
   EXPECT_FALSE(fs::exists(out));
   // An init.file that the run's guard refuses (a speed of 1e300 cm/s) is

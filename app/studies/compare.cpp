@@ -62,6 +62,29 @@ struct Plan {
   double init_seconds = 0;  // (s)
 };
 
+// The steps of the comparison, on stderr.
+void say_steps(const CompareSteps& c) {
+  const CompareTimeStep& ts = c.common;
+  if (c.same_step) {
+    if (ts.capped)
+      std::cerr << "note: Box2D's step " << exact_number(ts.box2d_dt) << " s is above the reference's cap "
+                << exact_number(ts.cap) << " s (" << kCompareCapFactor << " x the " << ts.stiffest
+                << " stability limit " << exact_number(ts.reference_limit) << " s): both run at "
+                << exact_number(ts.dt) << " s\n";
+    if (ts.dt > kCompareReferenceMaxDt)
+      std::cerr << "note: --same-step: the reference runs at " << exact_number(ts.dt) << " s, above its recommended "
+                << exact_number(kCompareReferenceMaxDt)
+                << " s (docs/accuracy.md): Box2D is compared with a degraded reference\n";
+    return;
+  }
+  std::cerr << "note: the reference runs at run.dt = " << exact_number(c.reference_dt) << " s, Box2D at "
+            << exact_number(c.box2d_dt) << " s (" << (c.box2d_automatic ? "automatic from the density" : "box2d.dt")
+            << ")"
+            << (c.one_noise_history() ? ": one noise history\n"
+                                      : ": two noise histories, so the per-disc position difference is no "
+                                        "measure of the dynamics (--same-step for that)\n");
+}
+
 // Refuses bad input (exit 2) before any folder exists; 0 when all is well.
 int prepare(const CompareOptions& o, Plan& p) {
   p.out = o.out.empty() ? fs::path("runs") / ("compare_" + fs::path(o.scenario).stem().string()) : fs::path(o.out);
@@ -72,7 +95,7 @@ int prepare(const CompareOptions& o, Plan& p) {
     if (!(o.overlay_speedup > 0) || !std::isfinite(o.overlay_speedup))
       throw ScenarioError("--overlay-speedup " + exact_number(o.overlay_speedup) + ": must be > 0");
     p.s = load_for_output(o.scenario, o.overrides, p.out, o.force);
-    p.steps = compare_steps(p.s);
+    p.steps = compare_steps(p.s, o.same_step);
     // Both backends from the same file and overrides, each at its step.
     auto with = [&](const std::string& backend) {
       std::vector<std::string> ov = o.overrides;
@@ -90,12 +113,7 @@ int prepare(const CompareOptions& o, Plan& p) {
       throw std::logic_error("compare: a backend does not run at its planned step");
     for (const auto& w : p.ref_warnings)
       if (w.rfind("run.dt", 0) == 0) std::cerr << "warning: reference: " << w << "\n";
-    const CompareTimeStep& ts = p.steps.common;
-    if (ts.capped)
-      std::cerr << "note: Box2D's step " << exact_number(ts.box2d_dt) << " s is above the reference's cap "
-                << exact_number(ts.cap) << " s (" << kCompareCapFactor << " x the " << ts.stiffest
-                << " stability limit " << exact_number(ts.reference_limit) << " s): both run at "
-                << exact_number(ts.dt) << " s\n";
+    say_steps(p.steps);
     p.init = build_initial_state(p.s);
     check_initial_state(p.sr, p.init, "reference");
     check_initial_state(p.sb, p.init, "box2d");
@@ -127,14 +145,15 @@ class Comparison {
         p_(p),
         ref_(std::move(p.ref), p.so),
         b2d_(std::move(p.b2d), p.so),
-        timeline_(p.steps.same_step, p.steps.reference_dt, p.steps.box2d_dt, p.s.duration),
+        timeline_(p.steps.one_noise_history(), p.steps.reference_dt, p.steps.box2d_dt, p.s.duration),
         log_(o.threshold),
         progress_(o.progress) {
     seg_.seed = p.s.seed;  // the same label shuffles for both backends
     samples_ = timeline_.add(p.s.series_interval);
     if (o.video) {
       frames_ = timeline_.add(p.s.video_frame_interval());
-      overlay_ = timeline_.add(o.overlay_speedup / p.s.video_fps);
+      // The overlay shows two trajectories parting: only with one noise history.
+      if (p.steps.one_noise_history()) overlay_ = timeline_.add(o.overlay_speedup / p.s.video_fps);
     }
   }
   // scenario.toml, compare.csv (header), the videos. Throws std::runtime_error.
@@ -180,7 +199,7 @@ void Comparison::open_outputs() {
   write_text_file(out / "scenario.toml", p_.sr.to_toml());
   csv_.create(out / "compare.csv");
   csv_.write(csv_header());
-  videos_ = std::make_unique<CompareVideos>(p_.s, ref_.sim().model(), out, o_.video, o_.video);
+  videos_ = std::make_unique<CompareVideos>(p_.s, ref_.sim().model(), out, o_.video, overlay_ != kNone);
   for (std::size_t* stream : {&frames_, &overlay_})
     if (*stream != kNone && !(stream == &frames_ ? videos_->video_open() : videos_->overlay_open())) {
       timeline_.drop(*stream);
@@ -207,8 +226,12 @@ void Comparison::sample(const Stop& st) {
 
 void Comparison::frames(const Stop& st) {
   const Model& mr = ref_.sim().model();
-  if (frames_ != kNone && st.due[frames_])
-    videos_->pair(st.t, mr, ref_.state(), "REFERENCE", b2d_.sim().model(), b2d_.state(), "BOX2D");
+  if (frames_ != kNone && st.due[frames_]) {
+    const bool one = p_.steps.one_noise_history();
+    const Model& mb = b2d_.sim().model();
+    videos_->pair(st.t, mr, ref_.state(), one ? "REFERENCE" : "REFERENCE dt " + format_number(mr.dt, "%g") + " s", mb,
+                  b2d_.state(), one ? "BOX2D" : "BOX2D dt " + format_number(mb.dt, "%g") + " s");
+  }
   if (overlay_ != kNone && st.due[overlay_]) {
     videos_->overlay(st.t, mr, ref_.state(), b2d_.state(), position_difference(ref_.state(), b2d_.state(), mr.Lx),
                      p_.s.big.diameter);
@@ -262,20 +285,26 @@ void Comparison::run() {
   const auto t0 = Clock::now();
   const double n = double(p_.init.size());
   at_ = timeline_.first();
-  if (!failed(ref_.start(), b2d_.start())) {
-    sample(at_);
-    frames(at_);
-  }
-  while (e_.status == kExitOk && !timeline_.done()) {
-    const Stop st = timeline_.next();
-    ref_.go(st.ref);
-    b2d_.go(st.b2d);
-    const Outcome r = ref_.wait(), b = b2d_.wait();
-    if (failed(r, b)) break;
-    at_ = st;
-    if (st.due[samples_] || st.last) sample(st);
-    frames(st);
-    progress_.update(st.t, p_.s.duration, seconds_since(t0), double(st.ref + st.b2d) * n);
+  try {
+    if (!failed(ref_.start(), b2d_.start())) {
+      sample(at_);
+      frames(at_);
+    }
+    while (e_.status == kExitOk && !timeline_.done()) {
+      const Stop st = timeline_.next();
+      ref_.go(st.ref);
+      b2d_.go(st.b2d);
+      const Outcome r = ref_.wait(), b = b2d_.wait();
+      if (failed(r, b)) break;
+      at_ = st;
+      if (st.due[samples_] || st.last) sample(st);
+      frames(st);
+      progress_.update(st.t, p_.s.duration, seconds_since(t0), double(st.ref + st.b2d) * n);
+    }
+  } catch (const std::exception& ex) {  // writing an output (both lanes are idle)
+    e_.status = kExitFailure;
+    e_.failure = "compare stopped on an error at t = " + format_number(at_.t) + " s: " + ex.what();
+    e_.failure_j = {{"time", at_.t}, {"what", ex.what()}};
   }
   wall_ = seconds_since(t0);
   progress_.finish(at_.t, p_.s.duration, wall_, double(at_.ref + at_.b2d) * n);
@@ -285,14 +314,18 @@ std::string Comparison::heading() const {
   const DiscState& d = p_.init;
   return "trayseg compare " + fs::path(o_.scenario).filename().string() + ": " +
          std::to_string(std::count(d.species.begin(), d.species.end(), 0)) + " big + " +
-         std::to_string(std::count(d.species.begin(), d.species.end(), 1)) + " small discs, dt " +
-         format_number(p_.steps.reference_dt, "%g") + " s, seed " + std::to_string(p_.s.seed);
+         std::to_string(std::count(d.species.begin(), d.species.end(), 1)) + " small discs, " +
+         (p_.steps.one_noise_history()
+              ? "dt " + format_number(p_.steps.reference_dt, "%g")
+              : "dt reference " + format_number(p_.steps.reference_dt, "%g") + " s, Box2D " +
+                    format_number(p_.steps.box2d_dt, "%g")) +
+         " s, seed " + std::to_string(p_.s.seed);
 }
 
 void Comparison::plot(nlohmann::ordered_json& files) {
   FigureInput f;
   f.heading = heading();
-  f.same_step = p_.steps.same_step;
+  f.one_noise_history = p_.steps.one_noise_history();
   f.duration = at_.t > 0 ? at_.t : p_.s.duration;
   f.threshold = o_.threshold;
   f.t_decor = log_.t_decor;
@@ -347,8 +380,10 @@ int Comparison::finish() {
   if (e_.signal != 0)
     std::cerr << "interrupted by " << signal_name(e_.signal) << " at t = " << format_number(at_.t)
               << " s; compare does not resume: run it again\n";
-  std::cerr << "decorrelation (mean |dr| > " << exact_number(o_.threshold) << " D_b): "
-            << (std::isfinite(log_.t_decor) ? exact_number(log_.t_decor) + " s" : std::string("not reached")) << "\n";
+  if (p_.steps.one_noise_history())
+    std::cerr << "decorrelation (mean |dr| > " << exact_number(o_.threshold) << " D_b): "
+              << (std::isfinite(log_.t_decor) ? exact_number(log_.t_decor) + " s" : std::string("not reached"))
+              << "\n";
   std::cerr << (e_.status == kExitOk ? "wrote " : "partial outputs (status \"" + std::string(e_.signal ? "interrupted" : "failed") + "\" in compare.json): ")
             << p_.out.string() << "/{compare.csv,compare.json,compare.gp" << (plotted_ ? ",compare.png" : "")
             << ",scenario.toml" << (files.contains("video") ? ",compare.mp4" : "")
@@ -373,11 +408,24 @@ CompareTimeStep compare_time_step(const Scenario& s) {
   return c;
 }
 
-CompareSteps compare_steps(const Scenario& s) {
+CompareSteps compare_steps(const Scenario& s, bool same_step) {
   CompareSteps c;
   c.common = compare_time_step(s);
-  c.same_step = true;
-  c.reference_dt = c.box2d_dt = c.common.dt;
+  c.same_step = same_step;
+  c.box2d_automatic = !(s.box2d_dt > 0);
+  if (same_step) {
+    c.reference_dt = c.box2d_dt = c.common.dt;
+    return c;
+  }
+  if (s.dt > kCompareReferenceMaxDt)
+    throw ScenarioError(s.where() + ": key 'run.dt' = " + exact_number(s.dt) + ": compare runs the reference at run.dt, " +
+                        "which must be at most " + exact_number(kCompareReferenceMaxDt) +
+                        " s, the reference step the accuracy report recommends (docs/accuracy.md); set run.dt = " +
+                        exact_number(kCompareReferenceMaxDt) +
+                        " or less, or pass --same-step to run both backends at one step (" +
+                        exact_number(c.common.dt) + " s here)");
+  c.reference_dt = s.dt;
+  c.box2d_dt = c.common.box2d_dt;
   return c;
 }
 

@@ -171,7 +171,7 @@ nlohmann::ordered_json compare_report(const ReportInput& in);
 // compare.gp: compare.png from compare.csv.
 struct FigureInput {
   std::string heading;
-  bool same_step = true;
+  bool one_noise_history = true;  // else no threshold and no decorrelation time: they mean nothing
   double duration = 0;        // x range (s)
   double threshold = 0.5;     // D_b
   double t_decor = kNaN;      // (s); NaN: none marked

@@ -54,7 +54,25 @@ int mode_of(const std::vector<Sample>& S, std::size_t from, bool b2d) {
   return best;
 }
 
+// Own steps: each backend's step and where it came from.
+nlohmann::ordered_json own_steps_json(const ReportInput& in) {
+  const CompareSteps& c = *in.steps;
+  return {
+      {"reference_dt", c.reference_dt},
+      {"box2d_dt", c.box2d_dt},
+      {"reference_rule", "run.dt of the scenario, at most reference_dt_limit (else refused)"},
+      {"reference_dt_limit", kCompareReferenceMaxDt},
+      {"reference_dt_limit_source", "docs/accuracy.md: the recommended reference step, every error within its "
+                                    "tolerance for the paper's contact law"},
+      {"box2d_rule", c.box2d_automatic ? "automatic from the area fraction (box2d.dt = 0)" : "box2d.dt"},
+      {"reference_stability_limit", c.common.reference_limit},
+      {"stiffest_contact", c.common.stiffest},
+      {"reference_warnings", *in.reference_warnings},
+  };
+}
+
 nlohmann::ordered_json time_step_json(const ReportInput& in) {
+  if (!in.steps->same_step) return own_steps_json(in);
   const CompareTimeStep& ts = in.steps->common;
   return {
       {"dt", ts.dt},
@@ -69,16 +87,56 @@ nlohmann::ordered_json time_step_json(const ReportInput& in) {
       {"note", ts.capped ? "Box2D's step is above the reference's cap: both backends run at the cap, "
                            "the largest step both allow"
                          : "both backends run at Box2D's own step"},
+      {"reference_dt_recommended", kCompareReferenceMaxDt},
+      {"reference_degraded", ts.dt > kCompareReferenceMaxDt},
       {"reference_warnings", *in.reference_warnings},
+  };
+}
+
+// The sample times both backends' states stand for, and how far off they lie.
+nlohmann::ordered_json sample_times_json(const ReportInput& in) {
+  double off_r = 0, off_b = 0, between = 0;
+  for (const Sample& x : in.log->samples) {
+    off_r = std::max(off_r, std::abs(x.t_ref - x.t));
+    off_b = std::max(off_b, std::abs(x.t_b2d - x.t));
+    between = std::max(between, std::abs(x.t_ref - x.t_b2d));
+  }
+  const bool one = in.steps->one_noise_history();
+  return {
+      {"interval", in.sample_interval},
+      {"rule", one ? "every max(1, steps_of(run.series_interval, dt)) steps of the common step dt, and at the end: "
+                     "both backends at the same steps, t = step x dt"
+                   : "t_k = k x run.series_interval, and the end (run.duration); each backend at its step "
+                     "steps_of(t_k, dt) = round(t_k / dt), within dt / 2 of t_k"},
+      {"max_offset_reference", off_r},
+      {"max_offset_box2d", off_b},
+      {"max_offset_between_backends", between},
+      {"offset_note", "(s): |step x dt - t| over the samples of compare.csv, whose column t is the nominal t"},
   };
 }
 
 nlohmann::ordered_json decorrelation_json(const ReportInput& in) {
   const SampleLog& log = *in.log;
+  if (!in.steps->one_noise_history()) {
+    nlohmann::ordered_json j = {
+        {"meaningful", false},
+        {"note", "the backends run at different steps, and the noise is keyed by (seed, step, disc): they feel "
+                 "different noise from the first step on, so the per-disc position difference (compare.csv "
+                 "dr_mean_Db, dr_max_Db) measures two independent noise histories, not the backends' dynamics; "
+                 "it grows at once and no decorrelation time is defined. trayseg compare --same-step runs both "
+                 "at one step for that"},
+    };
+    if (!log.samples.empty()) {
+      j["dr_mean_Db_at_end"] = log.samples.back().dr_mean;
+      j["dr_max_Db_at_end"] = log.samples.back().dr_max;
+    }
+    return j;
+  }
   nlohmann::ordered_json ms = nlohmann::ordered_json::object();
   for (std::size_t k = 0; k < log.milestones.size(); ++k)
     ms[exact_number(log.milestones[k])] = num(log.milestone_t[k]);
   nlohmann::ordered_json j = {
+      {"meaningful", true},
       {"definition", "first sample time at which the mean over discs of |r_reference - r_box2d| "
                      "(minimum image in x) exceeds threshold_Db x D_b; resolution: one sample interval"},
       {"threshold_Db", log.threshold},
@@ -102,7 +160,10 @@ nlohmann::ordered_json statistics_json(const ReportInput& in) {
   const std::vector<Sample>& S = in.log->samples;
   std::size_t from = 0;
   std::string rule;
-  if (std::isfinite(in.log->t_decor)) {
+  if (!in.steps->one_noise_history()) {
+    while (from < S.size() && S[from].t < 0.5 * in.simulated_time) ++from;
+    rule = "the second half of the run (two noise histories: no decorrelation time)";
+  } else if (std::isfinite(in.log->t_decor)) {
     while (from < S.size() && S[from].t < in.log->t_decor) ++from;
     rule = "from the decorrelation time to the end";
   } else {
@@ -213,6 +274,15 @@ nlohmann::ordered_json compare_report(const ReportInput& in) {
   nlohmann::ordered_json j;
   j["scenario"] = s.source;
   j["overrides"] = in.options->overrides;
+  const bool one = in.steps->one_noise_history();
+  j["mode"] = in.steps->same_step ? "same_step" : "own_steps";
+  j["mode_note"] = std::string(in.steps->same_step
+                                   ? "--same-step: both backends at one step (Box2D's, capped by the reference's "
+                                     "stability), one noise history: the position difference measures the dynamics"
+                                   : "own steps (the default): the reference at its run.dt (at most the recommended "
+                                     "step), Box2D at its own step, compared at common sample times") +
+                   (one ? "" : "; two noise histories: the statistics compare, the trajectories do not");
+  j["noise_histories"] = one ? 1 : 2;
   j["status"] = e.status == 0 ? "completed" : e.signal != 0 ? "interrupted" : "failed";
   if (!e.failure.empty()) {
     j["failure"] = e.failure;
@@ -229,6 +299,7 @@ nlohmann::ordered_json compare_report(const ReportInput& in) {
   j["duration"] = s.duration;
   j["simulated_time"] = in.simulated_time;
   j["sample_interval"] = in.sample_interval;
+  j["sample_times"] = sample_times_json(in);
   j["time_step"] = time_step_json(in);
   j["decorrelation"] = decorrelation_json(in);
   j["statistics"] = statistics_json(in);
@@ -257,21 +328,26 @@ std::string figure_script(const FigureInput& f) {
        "set lmargin 12\n"
        "set xrange [0:"
     << exact_number(f.duration > 0 ? f.duration : 1) << "]\n";
-  if (std::isfinite(f.t_decor))
+  if (f.one_noise_history && std::isfinite(f.t_decor))
     g << "set arrow 1 from " << exact_number(f.t_decor) << ", graph 0 to " << exact_number(f.t_decor)
       << ", graph 1 nohead dt 2 lw 2 lc rgb '#009E73'\n";
   // 1. Position difference, log y.
-  g << "set title 'Position difference reference - Box2D, per disc (minimum image in x)'\n"
-       "set logscale y\n"
+  g << (f.one_noise_history
+            ? "set title 'Position difference reference - Box2D, per disc (minimum image in x)'\n"
+            : "set title 'Position difference reference - Box2D, per disc: different steps, so different noise "
+              "(no measure of the dynamics)'\n")
+    << "set logscale y\n"
        "set format y '1e%L'\n"
        "set ylabel '|dr| / D_b'\n";
-  if (std::isfinite(f.t_decor))
+  if (f.one_noise_history && std::isfinite(f.t_decor))
     g << "set label 1 " << gp_string("decorrelated " + format_number(f.t_decor, "%.3g") + " s") << " at "
       << exact_number(f.t_decor) << ", graph 0.9 offset 0.5,0 tc rgb '#009E73'\n";
   g << "plot " << csv << " using 1:2 with lines lw 2 lc rgb 'black' title 'mean over discs', \\\n"
-    << "     " << csv << " using 1:3 with lines lw 2 lc rgb '#56B4E9' title 'max over discs', \\\n"
-    << "     " << exact_number(f.threshold) << " with lines dt 2 lc rgb '#999999' title "
-    << gp_string("threshold " + exact_number(f.threshold) + " D_b") << "\n"
+    << "     " << csv << " using 1:3 with lines lw 2 lc rgb '#56B4E9' title 'max over discs'";
+  if (f.one_noise_history)
+    g << ", \\\n     " << exact_number(f.threshold) << " with lines dt 2 lc rgb '#999999' title "
+      << gp_string("threshold " + exact_number(f.threshold) + " D_b");
+  g << "\n"
     << "unset logscale y\n"
        "set format y '%g'\n"
        "unset label 1\n";
