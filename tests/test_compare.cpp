@@ -2,8 +2,9 @@
 // every output with the expected columns and rows; at t = 0 both backends
 // hold the shared initial state; the per-disc difference grows and stays
 // finite; the videos are H.264; the default mode runs each backend at its
-// own step and samples both at common times; bad input is refused (exit 2)
-// before any folder exists.
+// own step and samples both at common times; a blow-up of either backend
+// ends compare as it ends `trayseg run`; without gnuplot there is no PNG;
+// bad input is refused (exit 2) before any folder exists.
 #include "physics/analysis/analysis.hpp"
 #include "physics/box2d/box2d_backend.hpp"
 #include "app/studies/compare.hpp"
@@ -328,6 +329,125 @@ TEST(Compare, OwnStepsSampleBothAtCommonTimes) {
   EXPECT_EQ(back.dt, 6e-6);
   EXPECT_EQ(back.box2d_dt, 1e-3);
   EXPECT_EQ(back.backend, "reference");
+  fs::remove_all(out);
+}
+
+// The "error: " lines of a command's stderr and its exit code.
+struct Ended {
+  int rc = -1;
+  std::vector<std::string> errors;
+};
+
+Ended run_ended(const std::string& args) {
+  const std::string log = run_capture(std::string(TRAYSEG_BINARY) + " " + args + " 2>&1; echo rc=$?");
+  Ended e;
+  std::stringstream ss(log);
+  for (std::string line; std::getline(ss, line);) {
+    if (line.rfind("error: ", 0) == 0) e.errors.push_back(line);
+    if (line.rfind("rc=", 0) == 0) e.rc = std::atoi(line.c_str() + 3);
+  }
+  return e;
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  nlohmann::json j;
+  std::ifstream(p) >> j;
+  return j;
+}
+
+// A blow-up found by the guard in compare and in `trayseg run` of compare's
+// scenario.toml with the same backend (same dt, seed, initial state, and
+// sample steps that are whole numbers of the guard's grid, so both check
+// the same steps): the same exit code, disc, step and backend, and the same
+// message. Cases: the reference with soft contacts (contact.kn = 500 g/s^2
+// lets the driven discs overlap by more than 0.5 D at t = 0.2 s), and Box2D
+// at box2d.dt = 1e-2 s (stopped at t = 0.25 s).
+TEST(Compare, BlowUpEndsCompareAsItEndsRun) {
+  const std::string common = " --set tray.Lx=10 --set tray.Ly=10 --set run.duration=1 --set run.dt=2.5e-5"
+                             " --set run.series_interval=0.05 --no-video --no-progress";
+  for (const auto& [backend, setting] : {std::pair<std::string, std::string>{"reference", "contact.kn=500"},
+                                         std::pair<std::string, std::string>{"box2d", "box2d.dt=1e-2"}}) {
+    SCOPED_TRACE(backend);
+    const fs::path out = fresh_dir("compare_blowup_" + backend), run = fresh_dir("compare_blowup_run_" + backend);
+    const Ended c = run_ended("compare '" + kStripes + "' --set " + setting + common + " --out '" + out.string() + "'");
+    EXPECT_EQ(c.rc, 1);
+    ASSERT_EQ(c.errors.size(), 1u);
+    const nlohmann::json j = read_json(out / "compare.json");
+    EXPECT_EQ(j["status"], "failed");
+    EXPECT_EQ("error: " + j["failure"].get<std::string>(), c.errors[0]);
+    const nlohmann::json& f = j["failure_details"];
+    EXPECT_EQ(f["backend"], backend);
+    EXPECT_TRUE(fs::is_regular_file(out / "failure_state.lammpstrj"));
+    // The outputs written so far are closed and whole: the CSV ends at the
+    // last sample before the stop, and the JSON says so.
+    const Csv csv = read_csv(out / "compare.csv");
+    ASSERT_GE(csv.rows.size(), 2u);
+    EXPECT_LT(csv.rows.back()[0], f["time"].get<double>());
+    EXPECT_NEAR(j["simulated_time"].get<double>(), csv.rows.back()[0], 1e-12);
+
+    const Ended r = run_ended("run '" + (out / "scenario.toml").string() + "' --set run.backend=" + backend +
+                              " --set run.dump_interval=0.05 --no-video --no-progress --out '" + run.string() + "'");
+    EXPECT_EQ(r.rc, c.rc);
+    ASSERT_FALSE(r.errors.empty());
+    EXPECT_EQ(r.errors[0], c.errors[0]);
+    const nlohmann::json s = read_json(run / "summary.json");
+    EXPECT_EQ(s["status"], "failed");
+    for (const char* k : {"disc", "step", "time", "backend", "what"}) EXPECT_EQ(s["failure_details"][k], f[k]) << k;
+    fs::remove_all(out);
+    fs::remove_all(run);
+  }
+}
+
+// --same-step: the reference at Box2D's step (1e-3 s: with soft contacts the
+// cap is far above it) meets a blow-up too (contact.kn = 300 g/s^2: at t =
+// 0.25 s), as `trayseg run` does at that dt.
+TEST(Compare, SameStepBlowUpEndsAsRun) {
+  const fs::path out = fresh_dir("compare_same_blowup"), run = fresh_dir("compare_same_blowup_run");
+  CompareOptions o;
+  o.scenario = kStripes;
+  o.overrides = {"tray.Lx=10", "tray.Ly=10", "run.duration=1", "run.series_interval=0.05", "contact.kn=300"};
+  o.out = out.string();
+  o.progress = false;
+  o.video = false;
+  o.same_step = true;
+  EXPECT_EQ(compare_command(o), kExitFailure);
+  const nlohmann::json j = read_json(out / "compare.json");
+  EXPECT_EQ(j["status"], "failed");
+  EXPECT_EQ(j["time_step"]["dt"], 1e-3);
+  RunOptions ro;
+  ro.scenario = (out / "scenario.toml").string();
+  ro.overrides = {"run.dump_interval=0.05"};
+  ro.out = run.string();
+  ro.progress = false;
+  ro.video = false;
+  ro.threads = 1;
+  EXPECT_EQ(run_command(ro), kExitFailure);
+  const nlohmann::json s = read_json(run / "summary.json");
+  EXPECT_EQ(s["failure"], j["failure"]);
+  EXPECT_EQ(s["failure_details"]["step"], j["failure_details"]["step"]);
+  EXPECT_EQ(j["failure_details"]["backend"], "reference");
+  fs::remove_all(out);
+  fs::remove_all(run);
+}
+
+// Without gnuplot on the PATH: compare.gp, no compare.png, exit 0.
+TEST(Compare, WithoutGnuplotNoPng) {
+  const fs::path out = fresh_dir("compare_nognuplot");
+  const std::string set = " --set tray.Lx=10 --set tray.Ly=10 --set run.duration=0.2 --set run.dt=2.5e-5"
+                          " --set run.series_interval=0.05 --no-video --no-progress";
+  const int rc = std::system(("PATH=/nonexistent " + std::string(TRAYSEG_BINARY) + " compare '" + kStripes + "'" + set +
+                              " --out '" + out.string() + "' 2>/dev/null").c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 0);
+  EXPECT_TRUE(fs::is_regular_file(out / "compare.gp"));
+  EXPECT_FALSE(fs::exists(out / "compare.png"));
+  const nlohmann::json j = read_json(out / "compare.json");
+  EXPECT_EQ(j["status"], "completed");
+  EXPECT_EQ(j["outputs"]["plot_script"], "compare.gp");
+  EXPECT_FALSE(j["outputs"].contains("plot"));
+  // With gnuplot the script alone redraws it.
+  ASSERT_EQ(std::system(("cd '" + out.string() + "' && gnuplot compare.gp 2>/dev/null").c_str()), 0);
+  EXPECT_EQ(cv::imread((out / "compare.png").string()).cols, 1200);
   fs::remove_all(out);
 }
 
