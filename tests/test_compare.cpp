@@ -1,7 +1,10 @@
-// `trayseg compare`: a short run writes every output with the expected
-// columns and rows; at t = 0 both backends hold the shared initial state; the
-// per-disc difference grows and stays finite; the videos are H.264; bad input
-// is refused (exit 2) before any folder exists.
+// `trayseg compare`: the steps of both modes; a short --same-step run writes
+// every output with the expected columns and rows; at t = 0 both backends
+// hold the shared initial state; the per-disc difference grows and stays
+// finite; the videos are H.264; the default mode runs each backend at its
+// own step and samples both at common times; a blow-up of either backend
+// ends compare as it ends `trayseg run`; without gnuplot there is no PNG;
+// bad input is refused (exit 2) before any folder exists.
 #include "physics/analysis/analysis.hpp"
 #include "physics/box2d/box2d_backend.hpp"
 #include "app/studies/compare.hpp"
@@ -113,6 +116,32 @@ TEST(Compare, TimeStepIsBox2DsCappedByTheReference) {
   EXPECT_EQ(u.dt, 1e-4);
 }
 
+TEST(Compare, OwnStepsAreRunDtAndBox2DsStep) {
+  const Scenario s = load_scenario(kStripes, {});
+  const CompareSteps c = compare_steps(s, false);
+  EXPECT_FALSE(c.same_step);
+  EXPECT_EQ(c.reference_dt, 6e-6);  // the scenario's run.dt
+  EXPECT_EQ(c.box2d_dt, 1e-3);      // Box2D's automatic step
+  EXPECT_TRUE(c.box2d_automatic);
+  EXPECT_FALSE(c.one_noise_history());
+  // At the recommended limit, and Box2D's own step when set.
+  const CompareSteps d = compare_steps(load_scenario(kStripes, {"run.dt=2.5e-5", "box2d.dt=5e-4"}), false);
+  EXPECT_EQ(d.reference_dt, kCompareReferenceMaxDt);
+  EXPECT_EQ(d.box2d_dt, 5e-4);
+  EXPECT_FALSE(d.box2d_automatic);
+  // Equal steps: one noise history even in this mode.
+  EXPECT_TRUE(compare_steps(load_scenario(kStripes, {"run.dt=2.5e-5", "box2d.dt=2.5e-5"}), false).one_noise_history());
+  // Above the recommended reference step: refused.
+  EXPECT_THROW(compare_steps(load_scenario(kStripes, {"run.dt=2.6e-5"}), false), ScenarioError);
+  EXPECT_THROW(compare_steps(load_scenario(kStripes, {"run.dt=2.5e-4"}), false), ScenarioError);
+  // --same-step: both at the common step, whatever run.dt is.
+  const CompareSteps e = compare_steps(load_scenario(kStripes, {"run.dt=2.5e-4"}), true);
+  EXPECT_TRUE(e.same_step);
+  EXPECT_EQ(e.reference_dt, 2.5e-4);
+  EXPECT_EQ(e.box2d_dt, 2.5e-4);
+  EXPECT_TRUE(e.one_noise_history());
+}
+
 TEST(Compare, BothBackendsStartFromTheSharedInitialState) {
   Scenario s = load_scenario(kStripes, {"tray.Lx=10", "tray.Ly=10"});
   const DiscState init = build_initial_state(s);
@@ -140,16 +169,17 @@ TEST(Compare, BothBackendsStartFromTheSharedInitialState) {
   EXPECT_LE(p.max, std::sqrt(2.0) * ulp);
 }
 
-TEST(Compare, ShortRunWritesEveryOutput) {
+TEST(Compare, SameStepShortRunWritesEveryOutput) {
   const fs::path out = fresh_dir("compare");
   CompareOptions o;
   o.scenario = kStripes;
   o.overrides = kSmall;
   o.out = out.string();
   o.progress = false;
+  o.same_step = true;
   ASSERT_EQ(compare_command(o), kExitOk);
   for (const char* f : {"compare.csv", "compare.json", "compare.mp4", "compare_overlay.mp4",
-                        "compare.png", "scenario.toml"})
+                        "compare.gp", "compare.png", "scenario.toml"})
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
 
   const Csv c = read_csv(out / "compare.csv");
@@ -200,8 +230,15 @@ TEST(Compare, ShortRunWritesEveryOutput) {
   nlohmann::json j;
   std::ifstream(out / "compare.json") >> j;
   EXPECT_EQ(j["status"], "completed");
+  EXPECT_EQ(j["mode"], "same_step");
+  EXPECT_EQ(j["noise_histories"], 1);
+  EXPECT_EQ(j["decorrelation"]["meaningful"], true);
+  EXPECT_EQ(j["time_step"]["reference_degraded"], true);  // 2.5e-4 s > 2.5e-5 s
+  EXPECT_EQ(j["sample_times"]["max_offset_between_backends"], 0.0);
   EXPECT_EQ(j["discs"], 124);
-  EXPECT_EQ(j["steps"], 2000);
+  EXPECT_EQ(j["backends"]["reference"]["steps"], 2000);
+  EXPECT_EQ(j["backends"]["box2d"]["steps"], 2000);
+  EXPECT_EQ(j["simulated_time"], 0.5);
   EXPECT_EQ(j["time_step"]["dt"], 2.5e-4);
   EXPECT_EQ(j["time_step"]["box2d_dt"], 1e-3);
   EXPECT_EQ(j["time_step"]["capped"], true);
@@ -234,10 +271,183 @@ TEST(Compare, ShortRunWritesEveryOutput) {
     EXPECT_EQ(frames, j["outputs"][key]["frames"].get<int>()) << f;
     EXPECT_GT(frames, 1) << f;
   }
+  // compare.png is gnuplot's drawing of compare.csv with compare.gp.
+  EXPECT_EQ(j["outputs"]["plot"], "compare.png");
+  EXPECT_EQ(j["outputs"]["plot_script"], "compare.gp");
   const cv::Mat png = cv::imread((out / "compare.png").string());
   ASSERT_FALSE(png.empty());
   EXPECT_EQ(png.cols, 1200);
   EXPECT_EQ(png.rows, 1380);
+  fs::remove_all(out);
+}
+
+// Default mode on the small tray: the reference at run.dt = 6e-6 s, Box2D at
+// its automatic 1e-3 s, sampled at t_k = 0.05 k (8333.3 reference steps: each
+// sample within dt/2 of t_k).
+TEST(Compare, OwnStepsSampleBothAtCommonTimes) {
+  const fs::path out = fresh_dir("compare_own");
+  CompareOptions o;
+  o.scenario = kStripes;
+  o.overrides = kSmall;
+  o.out = out.string();
+  o.progress = false;
+  ASSERT_EQ(compare_command(o), kExitOk);
+  for (const char* f : {"compare.csv", "compare.json", "compare.mp4", "compare.gp", "compare.png", "scenario.toml"})
+    EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
+  EXPECT_FALSE(fs::exists(out / "compare_overlay.mp4"));  // two noise histories: no overlay
+  const Csv c = read_csv(out / "compare.csv");
+  ASSERT_EQ(c.rows.size(), 11u);
+  for (std::size_t k = 0; k < c.rows.size(); ++k) EXPECT_NEAR(c.rows[k][0], 0.05 * double(k), 1e-12) << "row " << k;
+  EXPECT_LE(c.rows[0][c.col("dr_max_Db")], 1e-15);  // one initial state
+  nlohmann::json j;
+  std::ifstream(out / "compare.json") >> j;
+  EXPECT_EQ(j["status"], "completed");
+  EXPECT_EQ(j["mode"], "own_steps");
+  EXPECT_EQ(j["noise_histories"], 2);
+  EXPECT_EQ(j["time_step"]["reference_dt"], 6e-6);
+  EXPECT_EQ(j["time_step"]["box2d_dt"], 1e-3);
+  EXPECT_EQ(j["time_step"]["reference_dt_limit"], 2.5e-5);
+  EXPECT_EQ(j["backends"]["reference"]["model_dt"], 6e-6);
+  EXPECT_EQ(j["backends"]["box2d"]["model_dt"], 1e-3);
+  EXPECT_EQ(j["backends"]["reference"]["steps"], steps_of(0.5, 6e-6));  // 83333
+  EXPECT_EQ(j["backends"]["box2d"]["steps"], 500);
+  // The reference's samples lie off t_k by up to dt/2 (0.05 / 6e-6 is not whole), Box2D's on it.
+  const double off_r = j["sample_times"]["max_offset_reference"], off_b = j["sample_times"]["max_offset_box2d"];
+  EXPECT_GT(off_r, 0.0);
+  EXPECT_LE(off_r, 0.5 * 6e-6);
+  EXPECT_LE(off_b, 1e-15);
+  EXPECT_EQ(j["sample_interval"], 0.05);
+  // No decorrelation time: it means nothing with two noise histories.
+  EXPECT_EQ(j["decorrelation"]["meaningful"], false);
+  EXPECT_FALSE(j["decorrelation"].contains("time"));
+  EXPECT_FALSE(j["decorrelation"].contains("threshold_Db"));
+  EXPECT_EQ(j["statistics"]["window"]["from"], 0.25);  // the second half
+  EXPECT_EQ(j["statistics"]["window"]["samples"], 6);
+  EXPECT_FALSE(j["outputs"].contains("overlay_video"));
+  // scenario.toml holds both steps: `trayseg run` of it runs the reference as compare did.
+  const Scenario back = load_scenario((out / "scenario.toml").string(), {});
+  EXPECT_EQ(back.dt, 6e-6);
+  EXPECT_EQ(back.box2d_dt, 1e-3);
+  EXPECT_EQ(back.backend, "reference");
+  fs::remove_all(out);
+}
+
+// The "error: " lines of a command's stderr and its exit code.
+struct Ended {
+  int rc = -1;
+  std::vector<std::string> errors;
+};
+
+Ended run_ended(const std::string& args) {
+  const std::string log = run_capture(std::string(TRAYSEG_BINARY) + " " + args + " 2>&1; echo rc=$?");
+  Ended e;
+  std::stringstream ss(log);
+  for (std::string line; std::getline(ss, line);) {
+    if (line.rfind("error: ", 0) == 0) e.errors.push_back(line);
+    if (line.rfind("rc=", 0) == 0) e.rc = std::atoi(line.c_str() + 3);
+  }
+  return e;
+}
+
+nlohmann::json read_json(const fs::path& p) {
+  nlohmann::json j;
+  std::ifstream(p) >> j;
+  return j;
+}
+
+// A blow-up found by the guard in compare and in `trayseg run` of compare's
+// scenario.toml with the same backend (same dt, seed, initial state, and
+// sample steps that are whole numbers of the guard's grid, so both check
+// the same steps): the same exit code, disc, step and backend, and the same
+// message. Cases: the reference with soft contacts (contact.kn = 500 g/s^2
+// lets the driven discs overlap by more than 0.5 D at t = 0.2 s), and Box2D
+// at box2d.dt = 1e-2 s (stopped at t = 0.25 s).
+TEST(Compare, BlowUpEndsCompareAsItEndsRun) {
+  const std::string common = " --set tray.Lx=10 --set tray.Ly=10 --set run.duration=1 --set run.dt=2.5e-5"
+                             " --set run.series_interval=0.05 --no-video --no-progress";
+  for (const auto& [backend, setting] : {std::pair<std::string, std::string>{"reference", "contact.kn=500"},
+                                         std::pair<std::string, std::string>{"box2d", "box2d.dt=1e-2"}}) {
+    SCOPED_TRACE(backend);
+    const fs::path out = fresh_dir("compare_blowup_" + backend), run = fresh_dir("compare_blowup_run_" + backend);
+    const Ended c = run_ended("compare '" + kStripes + "' --set " + setting + common + " --out '" + out.string() + "'");
+    EXPECT_EQ(c.rc, 1);
+    ASSERT_EQ(c.errors.size(), 1u);
+    const nlohmann::json j = read_json(out / "compare.json");
+    EXPECT_EQ(j["status"], "failed");
+    EXPECT_EQ("error: " + j["failure"].get<std::string>(), c.errors[0]);
+    const nlohmann::json& f = j["failure_details"];
+    EXPECT_EQ(f["backend"], backend);
+    EXPECT_TRUE(fs::is_regular_file(out / "failure_state.lammpstrj"));
+    // The outputs written so far are closed and whole: the CSV ends at the
+    // last sample before the stop, and the JSON says so.
+    const Csv csv = read_csv(out / "compare.csv");
+    ASSERT_GE(csv.rows.size(), 2u);
+    EXPECT_LT(csv.rows.back()[0], f["time"].get<double>());
+    EXPECT_NEAR(j["simulated_time"].get<double>(), csv.rows.back()[0], 1e-12);
+
+    const Ended r = run_ended("run '" + (out / "scenario.toml").string() + "' --set run.backend=" + backend +
+                              " --set run.dump_interval=0.05 --no-video --no-progress --out '" + run.string() + "'");
+    EXPECT_EQ(r.rc, c.rc);
+    ASSERT_FALSE(r.errors.empty());
+    EXPECT_EQ(r.errors[0], c.errors[0]);
+    const nlohmann::json s = read_json(run / "summary.json");
+    EXPECT_EQ(s["status"], "failed");
+    for (const char* k : {"disc", "step", "time", "backend", "what"}) EXPECT_EQ(s["failure_details"][k], f[k]) << k;
+    fs::remove_all(out);
+    fs::remove_all(run);
+  }
+}
+
+// --same-step: the reference at Box2D's step (1e-3 s: with soft contacts the
+// cap is far above it) meets a blow-up too (contact.kn = 300 g/s^2: at t =
+// 0.25 s), as `trayseg run` does at that dt.
+TEST(Compare, SameStepBlowUpEndsAsRun) {
+  const fs::path out = fresh_dir("compare_same_blowup"), run = fresh_dir("compare_same_blowup_run");
+  CompareOptions o;
+  o.scenario = kStripes;
+  o.overrides = {"tray.Lx=10", "tray.Ly=10", "run.duration=1", "run.series_interval=0.05", "contact.kn=300"};
+  o.out = out.string();
+  o.progress = false;
+  o.video = false;
+  o.same_step = true;
+  EXPECT_EQ(compare_command(o), kExitFailure);
+  const nlohmann::json j = read_json(out / "compare.json");
+  EXPECT_EQ(j["status"], "failed");
+  EXPECT_EQ(j["time_step"]["dt"], 1e-3);
+  RunOptions ro;
+  ro.scenario = (out / "scenario.toml").string();
+  ro.overrides = {"run.dump_interval=0.05"};
+  ro.out = run.string();
+  ro.progress = false;
+  ro.video = false;
+  ro.threads = 1;
+  EXPECT_EQ(run_command(ro), kExitFailure);
+  const nlohmann::json s = read_json(run / "summary.json");
+  EXPECT_EQ(s["failure"], j["failure"]);
+  EXPECT_EQ(s["failure_details"]["step"], j["failure_details"]["step"]);
+  EXPECT_EQ(j["failure_details"]["backend"], "reference");
+  fs::remove_all(out);
+  fs::remove_all(run);
+}
+
+// Without gnuplot on the PATH: compare.gp, no compare.png, exit 0.
+TEST(Compare, WithoutGnuplotNoPng) {
+  const fs::path out = fresh_dir("compare_nognuplot");
+  const std::string set = " --set tray.Lx=10 --set tray.Ly=10 --set run.duration=0.2 --set run.dt=2.5e-5"
+                          " --set run.series_interval=0.05 --no-video --no-progress";
+  const int rc = std::system(("PATH=/nonexistent " + std::string(TRAYSEG_BINARY) + " compare '" + kStripes + "'" + set +
+                              " --out '" + out.string() + "' 2>/dev/null").c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 0);
+  EXPECT_TRUE(fs::is_regular_file(out / "compare.gp"));
+  EXPECT_FALSE(fs::exists(out / "compare.png"));
+  const nlohmann::json j = read_json(out / "compare.json");
+  EXPECT_EQ(j["status"], "completed");
+  EXPECT_EQ(j["outputs"]["plot_script"], "compare.gp");
+  EXPECT_FALSE(j["outputs"].contains("plot"));
+  // With gnuplot the script alone redraws it.
+  ASSERT_EQ(std::system(("cd '" + out.string() + "' && gnuplot compare.gp 2>/dev/null").c_str()), 0);
+  EXPECT_EQ(cv::imread((out / "compare.png").string()).cols, 1200);
   fs::remove_all(out);
 }
 
@@ -271,6 +481,10 @@ TEST(Compare, BadInputMakesNoFolder) {
   o.threshold = 0;
   EXPECT_EQ(compare_command(o), kExitBadInput);
   o.threshold = 0.5;
+  o.overrides = {"run.dt=1e-4"};  // above the recommended reference step
+  EXPECT_EQ(compare_command(o), kExitBadInput);
+  o.overrides = kSmall;
+  o.threshold = 0.5;
   o.scenario = kStripes + ".missing";
   EXPECT_EQ(compare_command(o), kExitBadInput);
   EXPECT_FALSE(fs::exists(out));
@@ -278,6 +492,7 @@ TEST(Compare, BadInputMakesNoFolder) {
   const std::string dir = " --out '" + out.string() + "'";
   EXPECT_EQ(run_binary("compare '" + kStripes + "' --set tray.Ly=0" + dir), 2);
   EXPECT_EQ(run_binary("compare '" + kStripes + "' --threshold -1" + dir), 2);
+  EXPECT_EQ(run_binary("compare '" + kStripes + "' --set run.dt=1e-4" + dir), 2);
   EXPECT_EQ(run_binary("compare" + dir), 2);
   EXPECT_FALSE(fs::exists(out));
   // An init.file that the run's guard refuses (a speed of 1e300 cm/s) is
