@@ -20,7 +20,7 @@ extern "C" void on_stop_signal(int sig) {
   }
   g_stop_signal = sig;
   static const char msg[] =
-      "\ntrayseg: signal received: finishing the current step, writing a checkpoint (a second signal exits at once)\n";
+      "\ntrayseg: signal received: stopping after the current chunk of steps (a second signal exits at once)\n";
   [[maybe_unused]] const ssize_t k = ::write(2, msg, sizeof msg - 1);
 }
 
