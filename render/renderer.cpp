@@ -18,8 +18,15 @@ namespace {
 constexpr int kMarginX = 10;        // left and right of the tray rows
 constexpr int kMarginBottom = 6;    // below the last row
 constexpr int kMarginTop = 6;       // above the first row when there is no overlay band
-constexpr int kOverlayHeight = 46;  // the band with two text lines
+constexpr int kOverlayHeight = 66;  // the band with three text lines
+constexpr int kOverlayWidth = 660;  // narrowest frame with the band (px; max_frame_width may
+                                    // lower it): its lines fit side by side
+constexpr int kLabelHeight = 18;    // the x-range label above each row (Fold, Window)
 constexpr int kRowGap = 10;         // between two rows (Fold)
+constexpr int kArrowLength = 40;    // the drive's double arrow in the band, tip to tip (px)
+constexpr int kArrowHead = 9;       // length of each arrowhead (px)
+constexpr int kArrowHalf = 5;       // half the height of the arrowheads (px)
+constexpr int kLine1 = 18, kLine2 = 38, kLine3 = 58;  // text baselines in the band (px)
 constexpr int kMaxSide = 16384;     // refuse larger frames (px)
 
 // Sub-pixel drawing: coordinates carry kShift fractional bits.
@@ -58,6 +65,32 @@ void check_options(double Lx, double Ly, const RenderOptions& o) {
   if (!(o.tick_cm > 0) || !std::isfinite(o.tick_cm)) bad("tick_cm must be > 0 (cm)");
 }
 
+void text(cv::Mat& img, const std::string& s, cv::Point at) {
+  cv::putText(img, s, at, kFont, kFontScale, bgr(palette::kInk), 1, cv::LINE_AA);
+}
+int text_width(const std::string& s) {
+  int base = 0;
+  return cv::getTextSize(s, kFont, kFontScale, 1, &base).width;
+}
+// The box of text s drawn with its baseline's left end at `at`: from the top
+// of its tallest glyph to the bottom of its descenders, and the pixel of
+// anti-aliasing around that.
+cv::Rect text_box(const std::string& s, cv::Point at) {
+  int base = 0;
+  const cv::Size z = cv::getTextSize(s, kFont, kFontScale, 1, &base);
+  return {at.x - 1, at.y - z.height - 1, z.width + 2, z.height + base + 2};
+}
+
+// A length in cm as short text: at most two decimals, no trailing zeros.
+std::string cm_text(double x) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "%.2f", x);
+  std::string t = buf;
+  while (!t.empty() && t.back() == '0') t.pop_back();
+  if (!t.empty() && t.back() == '.') t.pop_back();
+  return t == "-0" ? "0" : t;
+}
+
 FrameLayout layout_rows(double Lx, double Ly, const RenderOptions& o, int nrows) {
   FrameLayout L;
   L.Lx = Lx;
@@ -76,16 +109,33 @@ FrameLayout layout_rows(double Lx, double Ly, const RenderOptions& o, int nrows)
   const int fw = cover(width_cm, ppc), fh = cover(Ly, ppc);
   const int ruler = ruler_px(ppc, o), wall = wall_px(ppc);
   const int row_h = 2 * ruler + 2 * wall + fh;
+  const int label_h = o.view == ViewMode::Full ? 0 : kLabelHeight;
+  // With the band the frame is at least kOverlayWidth wide; the rows are centred.
+  int w = 2 * kMarginX + fw;
+  if (o.overlay)
+    w = std::max(w, o.max_frame_width > 0 ? std::min(kOverlayWidth, o.max_frame_width & ~1)
+                                          : kOverlayWidth);
+  const int fx = kMarginX + (w - 2 * kMarginX - fw) / 2;
   int y = L.overlay_height;
   for (int r = 0; r < nrows; ++r) {
     TrayRow row;
     row.x0 = o.view == ViewMode::Window ? o.window_x0 : r * width_cm;
     row.x1 = row.x0 + width_cm;
-    row.floor = cv::Rect(kMarginX, y + ruler + wall, fw, fh);
+    if (label_h > 0) {
+      row.label = "x = " + cm_text(row.x0) + " .. " + cm_text(row.x1) + " cm";
+      row.label_at = cv::Point(fx, y + kLabelHeight - 6);
+      row.label_box = text_box(row.label, row.label_at);
+    }
+    y += label_h;
+    row.floor = cv::Rect(fx, y + ruler + wall, fw, fh);
     L.rows.push_back(row);
     y += row_h + (r + 1 < nrows ? kRowGap : 0);
   }
-  const int w = 2 * kMarginX + fw, h = y + kMarginBottom;
+  if (o.overlay) {
+    L.drive_arrow = cv::Rect(kMarginX, kLine2 - 4 - kArrowHalf, kArrowLength, 2 * kArrowHalf);
+    L.drive_text_at = cv::Point(kMarginX + kArrowLength + 8, kLine2);
+  }
+  const int h = y + kMarginBottom;
   L.size = cv::Size(w + (w & 1), h + (h & 1));
   return L;
 }
@@ -272,23 +322,35 @@ double nice_length(double max_cm) {
   return best;
 }
 
-void text(cv::Mat& img, const std::string& s, cv::Point at) {
-  cv::putText(img, s, at, kFont, kFontScale, bgr(palette::kInk), 1, cv::LINE_AA);
-}
-int text_width(const std::string& s) {
-  int base = 0;
-  return cv::getTextSize(s, kFont, kFontScale, 1, &base).width;
+
+// Line 2, left: the drive, a double arrow along x (the direction the tray
+// moves) and "drive: A = 1.2 cm, 12 Hz"; "drive: none" without one.
+void draw_drive(cv::Mat& img, const FrameLayout& L, const TrayDrive& drive) {
+  char buf[96];
+  const bool driven = drive.amplitude != 0 && drive.frequency != 0;
+  if (!driven) {
+    text(img, "drive: none", L.drive_text_at);
+    return;
+  }
+  const cv::Rect a = L.drive_arrow;
+  const double mid = a.y + kArrowHalf - 0.5, left = a.x - 0.5, right = a.x + a.width - 0.5;
+  const cv::Scalar ink = bgr(palette::kInk);
+  img(cv::Rect(a.x + kArrowHead - 1, a.y + kArrowHalf - 1, a.width - 2 * kArrowHead + 2, 2))
+      .setTo(ink);
+  for (double sgn : {1.0, -1.0}) {
+    const double tip = sgn > 0 ? left : right, base = tip + sgn * kArrowHead;
+    const cv::Point head[] = {fixed_point(tip, mid), fixed_point(base, mid - kArrowHalf),
+                              fixed_point(base, mid + kArrowHalf)};
+    cv::fillConvexPoly(img, head, 3, ink, cv::LINE_AA, kShift);
+  }
+  std::snprintf(buf, sizeof buf, "drive: A = %g cm, %g Hz", std::abs(drive.amplitude),
+                drive.frequency);
+  text(img, buf, L.drive_text_at);
 }
 
-void draw_overlay(cv::Mat& img, const FrameLayout& L, const TrayDrive& drive, double t,
-                  const RenderOptions& o) {
-  const int y1 = 18, y2 = 38, right = img.cols - kMarginX;
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "t = %.3f s    x_tray = %+.3f cm", t, drive.position(t));
-  text(img, buf, {kMarginX, y1});
-  if (!o.overlay_text.empty()) text(img, o.overlay_text, {kMarginX, y2});
-
-  // Legend, right-aligned on the first line.
+// Line 1, right: the species legend or the speed colour bar.
+void draw_legend(cv::Mat& img, const RenderOptions& o) {
+  const int y1 = kLine1, right = img.cols - kMarginX;
   if (o.color == ColorMode::Species) {
     const std::string a = "big", b = "small";
     int x = right - text_width(b);
@@ -301,30 +363,51 @@ void draw_overlay(cv::Mat& img, const FrameLayout& L, const TrayDrive& drive, do
     x -= 10;
     cv::circle(img, fixed_point(x - 0.5, y1 - 4.5), int(7.5 * kOne), bgr(palette::kBig),
                cv::FILLED, cv::LINE_AA, kShift);
-  } else {
-    const int bar_w = 120, bar_h = 10;
-    const cv::Rect bar(right - bar_w, y1 - bar_h, bar_w, bar_h);
-    const auto& lut = viridis();
-    for (int i = 0; i < bar_w; ++i) {
-      const cv::Vec3b c = lut[std::size_t(i * 255 / (bar_w - 1))];
-      img(cv::Rect(bar.x + i, bar.y, 1, bar.height)).setTo(bgr(c));
-    }
-    std::snprintf(buf, sizeof buf, "|v|%s 0 .. %g cm/s",
-                  o.speed_frame == SpeedFrame::Tray ? " rel. tray" : "", o.speed_max);
-    text(img, buf, {bar.x - 8 - text_width(buf), y1});
+    return;
   }
+  const int bar_w = 120, bar_h = 10;
+  const cv::Rect bar(right - bar_w, y1 - bar_h, bar_w, bar_h);
+  const auto& lut = viridis();
+  for (int i = 0; i < bar_w; ++i) {
+    const cv::Vec3b c = lut[std::size_t(i * 255 / (bar_w - 1))];
+    img(cv::Rect(bar.x + i, bar.y, 1, bar.height)).setTo(bgr(c));
+  }
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "|v|%s 0 .. %g cm/s",
+                o.speed_frame == SpeedFrame::Tray ? " rel. tray" : "", o.speed_max);
+  text(img, buf, {bar.x - 8 - text_width(buf), y1});
+}
+
+// The band: line 1 time and x_tray, legend; line 2 the drive, scale bar;
+// line 3 the caller's text.
+void draw_overlay(cv::Mat& img, const FrameLayout& L, const TrayDrive& drive, double t,
+                  const RenderOptions& o) {
+  const int right = img.cols - kMarginX;
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "t = %.3f s    x_tray = %+.3f cm", t, drive.position(t));
+  text(img, buf, {kMarginX, kLine1});
+  draw_legend(img, o);
+  draw_drive(img, L, drive);
+  if (!o.overlay_text.empty()) text(img, o.overlay_text, {kMarginX, kLine3});
 
   // Scale bar, right-aligned on the second line.
   const double len_cm = nice_length(std::max(30.0, 0.16 * img.cols) / L.pixels_per_cm);
   const double len_px = len_cm * L.pixels_per_cm;
-  const double bx1 = right - 0.5, bx0 = bx1 - len_px, by = y2 - 4;
+  const double bx1 = right - 0.5, bx0 = bx1 - len_px, by = kLine2 - 4;
   cv::rectangle(img, fixed_point(bx0, by - 1.5), fixed_point(bx1, by + 1.5), bgr(palette::kInk),
                 cv::FILLED, cv::LINE_AA, kShift);
   for (double bx : {bx0, bx1})
     cv::line(img, fixed_point(bx, by - 5), fixed_point(bx, by + 5), bgr(palette::kInk), 1,
              cv::LINE_AA, kShift);
   std::snprintf(buf, sizeof buf, "%g cm", len_cm);
-  text(img, buf, {int(bx0) - 8 - text_width(buf), y2});
+  text(img, buf, {int(bx0) - 8 - text_width(buf), kLine2});
+}
+
+// The x-range above each row (Fold, Window).
+void draw_row_labels(cv::Mat& img, const FrameLayout& L) {
+  for (const TrayRow& row : L.rows)
+    if (!row.label.empty())
+      text(img, row.label, row.label_at);
 }
 
 }  // namespace
@@ -402,6 +485,7 @@ void render_frame_into(cv::Mat& out, const DiscState& s, double Lx, double Ly,
     cv::Mat floor = out(f);
     draw_discs(floor, row, ppc, Lx, Ly, s, fills, o.outline_px, bands);
   }
+  draw_row_labels(out, L);
   if (o.overlay) draw_overlay(out, L, drive, t, o);
 }
 

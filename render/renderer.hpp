@@ -1,7 +1,13 @@
 // Offscreen frames of the tray with OpenCV: the tray floor between its two
 // walls, a tick strip along each wall that moves with the tray displacement
 // x_tray(t) = -A cos(w t), the discs (anti-aliased, sub-pixel), and an overlay
-// band with the simulated time, a caller's text line, a legend and a scale bar.
+// band of three lines: the simulated time and x_tray(t), the legend; the drive
+// (a double arrow along x and "drive: A = 1.2 cm, 12 Hz"), a scale bar; the
+// caller's text. In the Fold and Window views each row carries its lab
+// x-range above it ("x = 80 .. 160 cm"). A frame with the band is at least
+// 660 px wide (so its lines fit), the rows centred in it. Text: Hershey
+// simplex (cv::FONT_HERSHEY_SIMPLEX) at scale 0.45, 1 px, anti-aliased, in
+// palette::kInk: capitals 10 px high.
 //
 // Coordinates: lab frame, cm. x is periodic with length Lx and runs to the
 // right; y runs up, the wall y = 0 at the bottom of each tray row and y = Ly
@@ -80,8 +86,8 @@ struct RenderOptions {
   int threads = 0;             // discs are drawn in this many column bands in parallel
                                // (cv::parallel_for_); 0 = cv::getNumThreads(). The frame
                                // is the same for every value
-  bool overlay = true;         // top band: time, x_tray, overlay_text, legend, scale bar
-  std::string overlay_text;    // the band's second line (backend name, settings), the
+  bool overlay = true;         // top band: time, x_tray, legend; drive, scale bar; overlay_text
+  std::string overlay_text;    // the band's third line (backend name, settings), the
                                // caller's; ASCII (Hershey font); see settings_text()
 };
 
@@ -90,6 +96,10 @@ struct TrayRow {
   double x0 = 0, x1 = 0;  // lab x-range shown (cm), x1 > x0; may reach outside [0, Lx)
   cv::Rect floor;         // pixels of the tray floor: x0 at its left edge, x1 at its right,
                           // y = Ly at its top edge, y = 0 at its bottom edge
+  std::string label;      // Fold, Window: its x-range, "x = 80 .. 160 cm" (cm, at most two
+                          // decimals), drawn above the row's top ruler; "" in Full view
+  cv::Point label_at;     // the left end of the label's baseline (px), at floor.x
+  cv::Rect label_box;     // pixels the label's glyphs may cover (px)
 };
 
 // Where everything goes: depends on Lx, Ly and the options only.
@@ -99,6 +109,9 @@ struct FrameLayout {
   double Lx = 0, Ly = 0;       // tray (cm)
   int overlay_height = 0;      // height of the overlay band at the top (px)
   std::vector<TrayRow> rows;   // top to bottom
+  cv::Rect drive_arrow;        // the band's double arrow along x, tip to tip (px): the drive
+                               // direction; empty without the band
+  cv::Point drive_text_at;     // left end of the baseline of "drive: A = 1.2 cm, 12 Hz" (px)
 
   // Sub-pixel position of the lab point (x, y) in row r, in OpenCV's convention
   // (pixel (i, j) is centred on (i, j), so a pixel's edges are at half-integers).

@@ -288,6 +288,152 @@ TEST(RenderFrame, FoldAndWindowOfAWideTray) {
   EXPECT_EQ(iw.size(), W.size);
 }
 
+// Text as the renderer documents it (Hershey simplex, 0.45, 1 px, anti-aliased,
+// ink), drawn alone on the background: the pixels a label must have.
+cv::Mat text_alone(cv::Size size, const std::string& s, cv::Point at) {
+  cv::Mat img(size, CV_8UC3, cv::Scalar(palette::kBackground[0], palette::kBackground[1],
+                                        palette::kBackground[2]));
+  cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              cv::Scalar(palette::kInk[0], palette::kInk[1], palette::kInk[2]), 1, cv::LINE_AA);
+  return img;
+}
+
+// The box text s covers with its baseline starting at `at` (cv::getTextSize),
+// and a pixel of anti-aliasing around it.
+cv::Rect text_rect(const std::string& s, cv::Point at) {
+  int base = 0;
+  const cv::Size z = cv::getTextSize(s, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &base);
+  return {at.x - 1, at.y - z.height - 1, z.width + 2, z.height + base + 2};
+}
+
+bool dark(const cv::Vec3b& p) { return p[0] < 128 && p[1] < 128 && p[2] < 128; }
+
+int dark_pixels(const cv::Mat& img, const cv::Rect& box) {
+  int n = 0;
+  for (int j = box.y; j < box.y + box.height; ++j)
+    for (int i = box.x; i < box.x + box.width; ++i) n += dark(img.at<cv::Vec3b>(j, i));
+  return n;
+}
+
+// Issue 19: each row of the fold (and the window) says which x-range it shows,
+// in the strip above its top ruler; nothing else is drawn in that strip.
+TEST(RenderFrame, FoldRowsAreLabelledWithTheirXRange) {
+  struct Case {
+    double Lx;
+    ViewMode view;
+    int rows;
+    double x0, width;
+    std::vector<std::string> want;
+  };
+  const std::vector<Case> cases = {
+      {320, ViewMode::Fold, 4, 0, 0,
+       {"x = 0 .. 80 cm", "x = 80 .. 160 cm", "x = 160 .. 240 cm", "x = 240 .. 320 cm"}},
+      {40, ViewMode::Fold, 3, 0, 0, {"x = 0 .. 13.33 cm", "x = 13.33 .. 26.67 cm", "x = 26.67 .. 40 cm"}},
+      {40, ViewMode::Window, 1, -5, 10, {"x = -5 .. 5 cm"}},
+  };
+  for (const Case& c : cases) {
+    RenderOptions o;
+    o.view = c.view;
+    o.fold_rows = c.rows;
+    o.window_x0 = c.x0;
+    o.window_width = c.width;
+    o.max_frame_width = 0;
+    const FrameLayout L = frame_layout(c.Lx, 20, o);
+    const cv::Mat img = render_frame(DiscState{}, c.Lx, 20, kDrive, 0.013, o);
+    ASSERT_EQ(L.rows.size(), c.want.size());
+    const int ruler = 12, wall = 3;  // at 20 px/cm
+    int above = L.overlay_height;    // first free pixel row above this row's strip
+    for (std::size_t r = 0; r < L.rows.size(); ++r) {
+      const TrayRow& row = L.rows[r];
+      EXPECT_EQ(row.label, c.want[r]) << "row " << r;
+      const cv::Rect box = text_rect(c.want[r], row.label_at);
+      EXPECT_EQ(row.label_box, box);
+      EXPECT_EQ(row.label_at.x, row.floor.x);
+      // The strip between the row above (or the band) and this row's top ruler.
+      const int strip_top = above, strip_bottom = row.floor.y - wall - ruler;
+      EXPECT_GE(box.y, strip_top) << c.want[r];
+      EXPECT_LE(box.y + box.height, strip_bottom) << c.want[r];
+      EXPECT_GE(box.height, 12);  // capitals 10 px: legible
+      // The label's pixels are exactly the text alone; the strip around it is background.
+      const cv::Mat alone = text_alone(img.size(), c.want[r], row.label_at);
+      EXPECT_EQ(cv::norm(img(box), alone(box), cv::NORM_INF), 0.0) << c.want[r];
+      EXPECT_GT(dark_pixels(img, box), 10 * int(c.want[r].size()) / 2) << c.want[r];
+      int stray = 0;
+      for (int j = strip_top; j < strip_bottom; ++j)
+        for (int i = 0; i < img.cols; ++i)
+          if (!box.contains({i, j})) stray += img.at<cv::Vec3b>(j, i) != palette::kBackground;
+      EXPECT_EQ(stray, 0) << c.want[r];
+      above = row.floor.y + row.floor.height + wall + ruler;
+    }
+  }
+  // The full view shows the whole length: no label, the top ruler right below the band.
+  const FrameLayout F = frame_layout(40, 20, RenderOptions{});
+  EXPECT_EQ(F.rows[0].label, "");
+  EXPECT_EQ(F.rows[0].floor.y - 3 - 12, F.overlay_height);
+}
+
+// Issue 19: every view shows the drive, a double arrow along x in the band
+// with "drive: A = 1.2 cm, 12 Hz" beside it, whole and with nothing drawn over it.
+TEST(RenderFrame, DriveArrowAndLabelInEveryView) {
+  const std::string want = "drive: A = 1.2 cm, 12 Hz";
+  for (ViewMode view : {ViewMode::Full, ViewMode::Window, ViewMode::Fold}) {
+    for (double Lx : {40.0, 320.0}) {
+      for (ColorMode colour : {ColorMode::Species, ColorMode::Speed}) {
+        RenderOptions o;
+        o.view = view;
+        o.color = colour;
+        o.overlay_text = "reference | tray 320 x 20 cm | A 1.2 cm, f 12 Hz | Gamma 0.2 | 9999 big + 9999 small";
+        const std::string what = "view " + std::to_string(int(view)) + ", Lx " + std::to_string(Lx) +
+                                 ", colour " + std::to_string(int(colour));
+        const FrameLayout L = frame_layout(Lx, 20, o);
+        const cv::Mat img = render_frame(DiscState{}, Lx, 20, kDrive, 0.029, o);
+        const cv::Rect a = L.drive_arrow;
+        ASSERT_GE(a.width, 30) << what;
+        ASSERT_GE(a.height, 8) << what;
+        ASSERT_LE(a.y + a.height, L.overlay_height) << what;
+        ASSERT_EQ(a & cv::Rect(0, 0, img.cols, img.rows), a) << what;
+        // The shaft: the two middle pixel rows are ink between the heads.
+        const int mid = a.y + a.height / 2;
+        int shaft = 0;
+        for (int i = a.x + 10; i < a.x + a.width - 10; ++i)
+          shaft += img.at<cv::Vec3b>(mid - 1, i) == palette::kInk && img.at<cv::Vec3b>(mid, i) == palette::kInk;
+        EXPECT_EQ(shaft, a.width - 20) << what;
+        // A head at each end: ink 2.5 px above and below the axis near the tips,
+        // background there in the middle of the shaft.
+        for (int i : {a.x + 7, a.x + a.width - 8})
+          for (int j : {mid - 3, mid + 2}) EXPECT_TRUE(dark(img.at<cv::Vec3b>(j, i))) << what << " " << i << "," << j;
+        for (int j : {mid - 3, mid + 2})
+          EXPECT_EQ(img.at<cv::Vec3b>(j, a.x + a.width / 2), palette::kBackground) << what;
+        // The tips end the arrow: background one pixel beyond them.
+        EXPECT_EQ(img.at<cv::Vec3b>(mid, a.x - 2), palette::kBackground) << what;
+        EXPECT_EQ(img.at<cv::Vec3b>(mid, a.x + a.width + 1), palette::kBackground) << what;
+        // The text beside it: exactly the text alone, inside the frame.
+        EXPECT_GT(L.drive_text_at.x, a.x + a.width);
+        const cv::Rect box = text_rect(want, L.drive_text_at);
+        ASSERT_EQ(box & cv::Rect(0, 0, img.cols, img.rows), box) << what;
+        EXPECT_LE(box.y + box.height, L.overlay_height) << what;
+        const cv::Mat alone = text_alone(img.size(), want, L.drive_text_at);
+        EXPECT_EQ(cv::norm(img(box), alone(box), cv::NORM_INF), 0.0) << what;
+        EXPECT_GT(dark_pixels(img, box), 100) << what;
+        // The frame is wide enough for its band (660 px): the rows are centred.
+        EXPECT_GE(img.cols, 660) << what;
+        const cv::Rect f = L.rows[0].floor;
+        EXPECT_LE(std::abs((img.cols - f.x - f.width) - f.x), 1) << what;
+      }
+    }
+  }
+  // No drive: no arrow, "drive: none".
+  const FrameLayout L = frame_layout(40, 20, RenderOptions{});
+  const cv::Mat img = render_frame(DiscState{}, 40, 20, TrayDrive{0.0, 12.0}, 0.029, RenderOptions{});
+  EXPECT_EQ(dark_pixels(img, L.drive_arrow), 0);
+  const cv::Rect box = text_rect("drive: none", L.drive_text_at);
+  EXPECT_EQ(cv::norm(img(box), text_alone(img.size(), "drive: none", L.drive_text_at)(box), cv::NORM_INF), 0.0);
+  // Without the band there is no drive mark (thumbnails).
+  RenderOptions bare;
+  bare.overlay = false;
+  EXPECT_TRUE(frame_layout(40, 20, bare).drive_arrow.empty());
+}
+
 TEST(RenderFrame, RefusesBadInput) {
   RenderOptions o;
   o.pixels_per_cm = 0;
