@@ -1,4 +1,5 @@
-// mp4 output through cv::VideoWriter (FFmpeg backend).
+// mp4 output through cv::VideoWriter (FFmpeg backend), and the join of the
+// mp4 parts of a resumed run into one file (ffmpeg).
 #pragma once
 
 #include <opencv2/core.hpp>
@@ -48,5 +49,28 @@ class VideoSink {
   double fps_ = 0;
   std::size_t frames_ = 0;
 };
+
+struct JoinResult {
+  bool ok = false;      // target holds every part's frames, in order
+  std::string message;  // not ok: why (nothing was changed); ok: "" or a part that could
+                        // not be removed afterwards
+};
+
+// Joins the mp4 `parts`, in this order, into `target` without re-encoding
+// (ffmpeg's concat demuxer with -c copy), e.g. {"run/video.mp4",
+// "run/video_part2.mp4"} into "run/video.mp4". The parts must share codec,
+// frame size and frame rate, as the parts of one resumed run do; a part without
+// frames (a valid mp4 closed before its first frame) is skipped. ffmpeg writes
+// a hidden temporary file beside target; when ffprobe finds in it the sum of
+// the parts' frames, it is renamed over target (atomic: a reader sees the old
+// file or the whole new one), and only then are the parts other than target
+// removed. On failure (a part missing or unreadable, ffmpeg or ffprobe not
+// installed or failing, a frame count that does not add up) the message says
+// which and why, and the parts and target are left as they were. One part
+// equal to target: nothing to do. ffmpeg and ffprobe are run through the
+// shell (paths quoted) from `tools_dir`, or from PATH when it is "". Does not
+// throw for these failures.
+JoinResult join_video_parts(const std::vector<std::string>& parts, const std::string& target,
+                            const std::string& tools_dir = "");
 
 }  // namespace trayseg
