@@ -34,6 +34,15 @@ if(TRAYSEG_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()
 
+# Google Benchmark executable (benchmark/README.md); ON when Debian's
+# libbenchmark-dev is installed. Not a test: ctest and CI do not run it.
+find_package(benchmark QUIET)
+option(TRAYSEG_BENCHMARKS "build the benchmarks of benchmark/ (needs libbenchmark-dev)" ${benchmark_FOUND})
+if(TRAYSEG_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(benchmark)
+endif()
+
 include(CTest)
 if(BUILD_TESTING)
   find_package(GTest REQUIRED)

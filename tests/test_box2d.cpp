@@ -510,53 +510,6 @@ TEST_P(Box2DContainment, StripesSceneStaysOnTheTray) {
 INSTANTIATE_TEST_SUITE_P(TwoSteps, Box2DContainment,
                          ::testing::Values(std::make_tuple(1e-3, 2.0), std::make_tuple(1e-4, 0.5)));
 
-// Speed of the stripes scene for a few option sets; not run by default
-// (--gtest_also_run_disabled_tests). Prints body-steps per second and the
-// share of the backend's time spent outside b2World::Step.
-TEST(DISABLED_Box2DBenchmark, StripesScene) {
-  struct Config {
-    const char* name;
-    double dt, duration;
-    Box2DOptions o;
-  };
-  Box2DOptions fast;
-  fast.velocity_iterations = 4;
-  fast.position_iterations = 2;
-  Box2DOptions floats;
-  floats.double_positions = false;
-  Box2DOptions sub2;
-  sub2.substeps = 2;
-  for (const Config& c : {Config{"default 8/3", 1e-3, 5.0, {}}, Config{"default 8/3", 1e-4, 1.0, {}},
-                          Config{"4/2 iterations", 1e-3, 5.0, fast}, Config{"float positions only", 1e-3, 5.0, floats},
-                          Config{"2 substeps", 1e-3, 5.0, sub2}}) {
-    const SceneRun r = run_stripes_scene(c.dt, c.duration, c.o);
-    const double body_steps = double(r.n) * double(r.stats.steps);
-    const double own = r.stats.own_seconds / (r.stats.own_seconds + r.stats.step_seconds);
-    std::printf("[bench] %-22s dt %g: %.3g body-steps/s wall (%.3f us), %.3f us CPU, own %.1f%%, resyncs %.2f "
-                "per body-step, max overlap %.4f, wall reach %.4f D, outside %llu\n",
-                c.name, c.dt, body_steps / r.wall_seconds, 1e6 * r.wall_seconds / body_steps,
-                1e6 * r.cpu_seconds / body_steps, 100 * own,
-                double(r.stats.resyncs) / body_steps, r.max_overlap, r.worst_out,
-                static_cast<unsigned long long>(r.stats.outside));
-    EXPECT_EQ(r.stats.outside, 0u) << c.name;
-  }
-}
-
-// A dense mixture, (Phi_s, Phi_b) = (0.18, 0.62), total 0.80, near the
-// jamming region (0.84) where box2d-notes.md saw overlaps of 5-15%. (The
-// packing of this tree jams before 0.84.)
-TEST(DISABLED_Box2DBenchmark, DenseScene) {
-  for (double dt : {1e-4, 2e-4}) {
-    const SceneRun r = run_stripes_scene(dt, 1.0, Box2DOptions{}, 0.18, 0.62);
-    std::printf("[bench] dense (0.18, 0.62) N = %zu dt %g: max overlap %.4f, wall reach %.4f D, outside %llu, "
-                "clamped %llu, %.3f us CPU per body-step\n", r.n, dt, r.max_overlap, r.worst_out,
-                static_cast<unsigned long long>(r.stats.outside), static_cast<unsigned long long>(r.stats.clamped),
-                1e6 * r.cpu_seconds / (double(r.n) * double(r.stats.steps)));
-    EXPECT_EQ(r.stats.outside, 0u);
-    EXPECT_TRUE(r.finite);
-  }
-}
-
 // ---------------------------------------------------------------------------
 // Where Box2D and the spring-dashpot reference must disagree.
 //

@@ -18,7 +18,6 @@
 #include <opencv2/videoio.hpp>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -27,7 +26,6 @@
 #include <memory>
 #include <random>
 #include <sstream>
-#include <time.h>
 #include <unistd.h>
 
 namespace trayseg::test {
@@ -745,17 +743,11 @@ TEST(RenderRunFolder, VideoFromDumpAndSnapshotEqualToLiveFrame) {
   EXPECT_THROW(render_run_folder(dir.string(), ro), std::runtime_error);
 }
 
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
-
-// 993 discs (the stripes scenario) on 40 x 20 cm at the default size. The
-// budget is checked on the CPU time of one band (one thread), which other
-// processes on the machine do not change; the wall time on all of OpenCV's
-// threads is printed.
-TEST(RenderPerf, StripesFrameTakesAFewMilliseconds) {
+// 993 discs (the stripes scenario) on 40 x 20 cm at the default size, in
+// every colour mode, with and without rims: the frame has the layout's size,
+// a reused buffer and a fresh frame agree, and one band equals OpenCV's
+// thread count. (Its time per frame is benchmark/bench_render.cpp's.)
+TEST(RenderFrame, StripesSceneInEveryMode) {
   const Scenario sc =
       load_scenario(std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml", {});
   DiscState s = build_initial_state(sc);
@@ -765,32 +757,21 @@ TEST(RenderPerf, StripesFrameTakesAFewMilliseconds) {
     s.vy[i] = 9 * std::cos(1.3 * double(i));
   }
   const Model m = sc.model();
+  cv::Mat img;  // reused across modes, as a video's frames are
   for (ColorMode c : {ColorMode::Species, ColorMode::Speed}) {
     for (double rim : {1.0, 0.0}) {
       RenderOptions o;
       o.color = c;
       o.outline_px = rim;
       o.overlay_text = settings_text("reference", m, s);
-      cv::Mat img;
-      const int n = 60;
-      o.threads = 1;
-      render_frame_into(img, s, m.Lx, m.Ly, m.drive, 0, o);  // warm-up
-      const double c0 = thread_cpu_seconds();
-      for (int k = 0; k < n; ++k) render_frame_into(img, s, m.Lx, m.Ly, m.drive, k * 0.01, o);
-      const double cpu_ms = 1e3 * (thread_cpu_seconds() - c0) / n;
-      o.threads = 0;
-      const auto t0 = std::chrono::steady_clock::now();
-      for (int k = 0; k < n; ++k) render_frame_into(img, s, m.Lx, m.Ly, m.drive, k * 0.01, o);
-      const double wall_ms =
-          1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n;
       const std::string what = std::string(c == ColorMode::Species ? "species" : "speed") +
                                (rim > 0 ? ", 1 px rim" : ", no rim");
-      std::printf("[ render ] %zu discs, %d x %d px, %s: %.2f ms CPU/frame on 1 thread, "
-                  "%.2f ms wall/frame on %d threads\n",
-                  s.size(), img.cols, img.rows, what.c_str(), cpu_ms, wall_ms,
-                  cv::getNumThreads());
-      EXPECT_EQ(img.size(), frame_layout(m.Lx, m.Ly, o).size);
-      EXPECT_LT(cpu_ms, 20.0) << what;  // aim "a few ms"; 20 leaves room for slower CPUs
+      o.threads = 1;
+      render_frame_into(img, s, m.Lx, m.Ly, m.drive, 0.03, o);
+      EXPECT_EQ(img.size(), frame_layout(m.Lx, m.Ly, o).size) << what;
+      EXPECT_EQ(cv::norm(img, render_frame(s, m, 0.03, o), cv::NORM_INF), 0.0) << what;
+      o.threads = 0;
+      EXPECT_EQ(cv::norm(img, render_frame(s, m, 0.03, o), cv::NORM_INF), 0.0) << what;
     }
   }
 }
