@@ -9,13 +9,15 @@
 #include "app/io/run_folder.hpp"
 #include "app/io/scenario.hpp"
 #include "render/video.hpp"
+#include "app/util/shell.hpp"
 
 #include <gtest/gtest.h>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 
-#include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -24,7 +26,6 @@
 #include <memory>
 #include <random>
 #include <sstream>
-#include <time.h>
 #include <unistd.h>
 
 namespace trayseg::test {
@@ -78,7 +79,7 @@ std::map<std::string, std::string> probe(const std::string& path) {
   const std::string out = run_capture(
       "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
       "stream=codec_name,pix_fmt,width,height,nb_read_frames,duration,avg_frame_rate "
-      "-of default=noprint_wrappers=1 '" + path + "' 2>&1");
+      "-of default=noprint_wrappers=1 " + shell_quote(path) + " 2>&1");
   std::map<std::string, std::string> kv;
   std::istringstream in(out);
   std::string line;
@@ -288,6 +289,152 @@ TEST(RenderFrame, FoldAndWindowOfAWideTray) {
   EXPECT_EQ(iw.size(), W.size);
 }
 
+// Text as the renderer documents it (Hershey simplex, 0.45, 1 px, anti-aliased,
+// ink), drawn alone on the background: the pixels a label must have.
+cv::Mat text_alone(cv::Size size, const std::string& s, cv::Point at) {
+  cv::Mat img(size, CV_8UC3, cv::Scalar(palette::kBackground[0], palette::kBackground[1],
+                                        palette::kBackground[2]));
+  cv::putText(img, s, at, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+              cv::Scalar(palette::kInk[0], palette::kInk[1], palette::kInk[2]), 1, cv::LINE_AA);
+  return img;
+}
+
+// The box text s covers with its baseline starting at `at` (cv::getTextSize),
+// and a pixel of anti-aliasing around it.
+cv::Rect text_rect(const std::string& s, cv::Point at) {
+  int base = 0;
+  const cv::Size z = cv::getTextSize(s, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &base);
+  return {at.x - 1, at.y - z.height - 1, z.width + 2, z.height + base + 2};
+}
+
+bool dark(const cv::Vec3b& p) { return p[0] < 128 && p[1] < 128 && p[2] < 128; }
+
+int dark_pixels(const cv::Mat& img, const cv::Rect& box) {
+  int n = 0;
+  for (int j = box.y; j < box.y + box.height; ++j)
+    for (int i = box.x; i < box.x + box.width; ++i) n += dark(img.at<cv::Vec3b>(j, i));
+  return n;
+}
+
+// Issue 19: each row of the fold (and the window) says which x-range it shows,
+// in the strip above its top ruler; nothing else is drawn in that strip.
+TEST(RenderFrame, FoldRowsAreLabelledWithTheirXRange) {
+  struct Case {
+    double Lx;
+    ViewMode view;
+    int rows;
+    double x0, width;
+    std::vector<std::string> want;
+  };
+  const std::vector<Case> cases = {
+      {320, ViewMode::Fold, 4, 0, 0,
+       {"x = 0 .. 80 cm", "x = 80 .. 160 cm", "x = 160 .. 240 cm", "x = 240 .. 320 cm"}},
+      {40, ViewMode::Fold, 3, 0, 0, {"x = 0 .. 13.33 cm", "x = 13.33 .. 26.67 cm", "x = 26.67 .. 40 cm"}},
+      {40, ViewMode::Window, 1, -5, 10, {"x = -5 .. 5 cm"}},
+  };
+  for (const Case& c : cases) {
+    RenderOptions o;
+    o.view = c.view;
+    o.fold_rows = c.rows;
+    o.window_x0 = c.x0;
+    o.window_width = c.width;
+    o.max_frame_width = 0;
+    const FrameLayout L = frame_layout(c.Lx, 20, o);
+    const cv::Mat img = render_frame(DiscState{}, c.Lx, 20, kDrive, 0.013, o);
+    ASSERT_EQ(L.rows.size(), c.want.size());
+    const int ruler = 12, wall = 3;  // at 20 px/cm
+    int above = L.overlay_height;    // first free pixel row above this row's strip
+    for (std::size_t r = 0; r < L.rows.size(); ++r) {
+      const TrayRow& row = L.rows[r];
+      EXPECT_EQ(row.label, c.want[r]) << "row " << r;
+      const cv::Rect box = text_rect(c.want[r], row.label_at);
+      EXPECT_EQ(row.label_box, box);
+      EXPECT_EQ(row.label_at.x, row.floor.x);
+      // The strip between the row above (or the band) and this row's top ruler.
+      const int strip_top = above, strip_bottom = row.floor.y - wall - ruler;
+      EXPECT_GE(box.y, strip_top) << c.want[r];
+      EXPECT_LE(box.y + box.height, strip_bottom) << c.want[r];
+      EXPECT_GE(box.height, 12);  // capitals 10 px: legible
+      // The label's pixels are exactly the text alone; the strip around it is background.
+      const cv::Mat alone = text_alone(img.size(), c.want[r], row.label_at);
+      EXPECT_EQ(cv::norm(img(box), alone(box), cv::NORM_INF), 0.0) << c.want[r];
+      EXPECT_GT(dark_pixels(img, box), 10 * int(c.want[r].size()) / 2) << c.want[r];
+      int stray = 0;
+      for (int j = strip_top; j < strip_bottom; ++j)
+        for (int i = 0; i < img.cols; ++i)
+          if (!box.contains({i, j})) stray += img.at<cv::Vec3b>(j, i) != palette::kBackground;
+      EXPECT_EQ(stray, 0) << c.want[r];
+      above = row.floor.y + row.floor.height + wall + ruler;
+    }
+  }
+  // The full view shows the whole length: no label, the top ruler right below the band.
+  const FrameLayout F = frame_layout(40, 20, RenderOptions{});
+  EXPECT_EQ(F.rows[0].label, "");
+  EXPECT_EQ(F.rows[0].floor.y - 3 - 12, F.overlay_height);
+}
+
+// Issue 19: every view shows the drive, a double arrow along x in the band
+// with "drive: A = 1.2 cm, 12 Hz" beside it, whole and with nothing drawn over it.
+TEST(RenderFrame, DriveArrowAndLabelInEveryView) {
+  const std::string want = "drive: A = 1.2 cm, 12 Hz";
+  for (ViewMode view : {ViewMode::Full, ViewMode::Window, ViewMode::Fold}) {
+    for (double Lx : {40.0, 320.0}) {
+      for (ColorMode colour : {ColorMode::Species, ColorMode::Speed}) {
+        RenderOptions o;
+        o.view = view;
+        o.color = colour;
+        o.overlay_text = "reference | tray 320 x 20 cm | A 1.2 cm, f 12 Hz | Gamma 0.2 | 9999 big + 9999 small";
+        const std::string what = "view " + std::to_string(int(view)) + ", Lx " + std::to_string(Lx) +
+                                 ", colour " + std::to_string(int(colour));
+        const FrameLayout L = frame_layout(Lx, 20, o);
+        const cv::Mat img = render_frame(DiscState{}, Lx, 20, kDrive, 0.029, o);
+        const cv::Rect a = L.drive_arrow;
+        ASSERT_GE(a.width, 30) << what;
+        ASSERT_GE(a.height, 8) << what;
+        ASSERT_LE(a.y + a.height, L.overlay_height) << what;
+        ASSERT_EQ(a & cv::Rect(0, 0, img.cols, img.rows), a) << what;
+        // The shaft: the two middle pixel rows are ink between the heads.
+        const int mid = a.y + a.height / 2;
+        int shaft = 0;
+        for (int i = a.x + 10; i < a.x + a.width - 10; ++i)
+          shaft += img.at<cv::Vec3b>(mid - 1, i) == palette::kInk && img.at<cv::Vec3b>(mid, i) == palette::kInk;
+        EXPECT_EQ(shaft, a.width - 20) << what;
+        // A head at each end: ink 2.5 px above and below the axis near the tips,
+        // background there in the middle of the shaft.
+        for (int i : {a.x + 7, a.x + a.width - 8})
+          for (int j : {mid - 3, mid + 2}) EXPECT_TRUE(dark(img.at<cv::Vec3b>(j, i))) << what << " " << i << "," << j;
+        for (int j : {mid - 3, mid + 2})
+          EXPECT_EQ(img.at<cv::Vec3b>(j, a.x + a.width / 2), palette::kBackground) << what;
+        // The tips end the arrow: background one pixel beyond them.
+        EXPECT_EQ(img.at<cv::Vec3b>(mid, a.x - 2), palette::kBackground) << what;
+        EXPECT_EQ(img.at<cv::Vec3b>(mid, a.x + a.width + 1), palette::kBackground) << what;
+        // The text beside it: exactly the text alone, inside the frame.
+        EXPECT_GT(L.drive_text_at.x, a.x + a.width);
+        const cv::Rect box = text_rect(want, L.drive_text_at);
+        ASSERT_EQ(box & cv::Rect(0, 0, img.cols, img.rows), box) << what;
+        EXPECT_LE(box.y + box.height, L.overlay_height) << what;
+        const cv::Mat alone = text_alone(img.size(), want, L.drive_text_at);
+        EXPECT_EQ(cv::norm(img(box), alone(box), cv::NORM_INF), 0.0) << what;
+        EXPECT_GT(dark_pixels(img, box), 100) << what;
+        // The frame is wide enough for its band (660 px): the rows are centred.
+        EXPECT_GE(img.cols, 660) << what;
+        const cv::Rect f = L.rows[0].floor;
+        EXPECT_LE(std::abs((img.cols - f.x - f.width) - f.x), 1) << what;
+      }
+    }
+  }
+  // No drive: no arrow, "drive: none".
+  const FrameLayout L = frame_layout(40, 20, RenderOptions{});
+  const cv::Mat img = render_frame(DiscState{}, 40, 20, TrayDrive{0.0, 12.0}, 0.029, RenderOptions{});
+  EXPECT_EQ(dark_pixels(img, L.drive_arrow), 0);
+  const cv::Rect box = text_rect("drive: none", L.drive_text_at);
+  EXPECT_EQ(cv::norm(img(box), text_alone(img.size(), "drive: none", L.drive_text_at)(box), cv::NORM_INF), 0.0);
+  // Without the band there is no drive mark (thumbnails).
+  RenderOptions bare;
+  bare.overlay = false;
+  EXPECT_TRUE(frame_layout(40, 20, bare).drive_arrow.empty());
+}
+
 TEST(RenderFrame, RefusesBadInput) {
   RenderOptions o;
   o.pixels_per_cm = 0;
@@ -405,6 +552,145 @@ TEST(RenderVideo, RefusesOddSizesAndMismatchedFrames) {
   fs::remove(p);
 }
 
+// `n` frames of one grey level at 24 fps into path.
+void write_grey_video(const fs::path& path, int n, int grey) {
+  VideoSink sink;
+  ASSERT_EQ(sink.open(path.string(), 24, cv::Size(320, 240)), "avc1");
+  for (int k = 0; k < n; ++k) sink.add(cv::Mat(240, 320, CV_8UC3, cv::Scalar(grey, grey, grey)));
+}
+
+// Mean grey level of every frame of a video, decoded by OpenCV.
+std::vector<double> frame_greys(const fs::path& path) {
+  cv::VideoCapture cap(path.string(), cv::CAP_FFMPEG);
+  std::vector<double> g;
+  cv::Mat f;
+  while (cap.read(f)) g.push_back(cv::mean(f)[0]);
+  return g;
+}
+
+std::vector<std::string> files_in(const fs::path& dir) {
+  std::vector<std::string> v;
+  for (const auto& e : fs::directory_iterator(dir)) v.push_back(e.path().filename().string());
+  std::sort(v.begin(), v.end());
+  return v;
+}
+
+// Issue 19: a resumed run's video.mp4 + video_part2.mp4 joined into one
+// video.mp4, without re-encoding: the sum of the frames, in order; the
+// second part removed. The folder's name needs quoting in the shell.
+TEST(RenderVideo, JoinPartsIntoOneVideo) {
+  const fs::path dir = temp_path("join dir 'q' $x");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path a = dir / "video.mp4", b = dir / "video_part2.mp4", c = dir / "video_part3.mp4";
+  write_grey_video(a, 24, 40);
+  write_grey_video(b, 12, 200);
+  write_grey_video(c, 0, 0);  // a part closed before its first frame
+  ASSERT_EQ(probe(a.string())["nb_read_frames"], "24");
+  ASSERT_EQ(probe(b.string())["nb_read_frames"], "12");
+  ASSERT_TRUE(fs::is_regular_file(c));
+  std::vector<double> before = frame_greys(a);
+  const std::vector<double> second = frame_greys(b);
+  before.insert(before.end(), second.begin(), second.end());
+  ASSERT_EQ(before.size(), 36u);
+  const JoinResult r = join_video_parts({a.string(), b.string(), c.string()}, a.string());
+  EXPECT_TRUE(r.ok) << r.message;
+  EXPECT_EQ(r.message, "");
+  auto kv = probe(a.string());
+  EXPECT_EQ(kv["codec_name"], "h264") << kv["error"];
+  EXPECT_EQ(kv["nb_read_frames"], "36");
+  EXPECT_EQ(kv["width"], "320");
+  EXPECT_EQ(kv["avg_frame_rate"], "24/1");
+  ASSERT_FALSE(kv["duration"].empty());
+  EXPECT_NEAR(std::stod(kv["duration"]), 1.5, 1e-3);
+  // In order, 24 dark frames, then 12 light ones, and not re-encoded: each
+  // decodes to the same pixels as in its part.
+  const std::vector<double> g = frame_greys(a);
+  ASSERT_EQ(g.size(), 36u);
+  for (std::size_t k = 0; k < g.size(); ++k) {
+    EXPECT_EQ(g[k], before[k]) << "frame " << k;
+    EXPECT_EQ(g[k] < 120, k < 24) << "frame " << k << ": grey " << g[k];
+  }
+  // The other parts are gone, no temporary file is left.
+  EXPECT_EQ(files_in(dir), std::vector<std::string>{"video.mp4"});
+  // One part that is the target: nothing to do.
+  const JoinResult same = join_video_parts({a.string()}, a.string());
+  EXPECT_TRUE(same.ok) << same.message;
+  EXPECT_EQ(probe(a.string())["nb_read_frames"], "36");
+  fs::remove_all(dir);
+}
+
+// A failed join changes nothing: ffmpeg missing, a part that is no video, a
+// missing part. None throws.
+TEST(RenderVideo, FailedJoinKeepsThePartsAndTheTarget) {
+  const fs::path dir = temp_path("join_fail");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path a = dir / "video.mp4", b = dir / "video_part2.mp4";
+  write_grey_video(a, 10, 40);
+  write_grey_video(b, 5, 200);
+  const auto size_a = fs::file_size(a), size_b = fs::file_size(b);
+  auto unchanged = [&](const std::string& what) {
+    EXPECT_EQ(files_in(dir), (std::vector<std::string>{"video.mp4", "video_part2.mp4"})) << what;
+    EXPECT_EQ(fs::file_size(a), size_a) << what;
+    EXPECT_EQ(fs::file_size(b), size_b) << what;
+    EXPECT_EQ(probe(a.string())["nb_read_frames"], "10") << what;
+  };
+  // Tools: none; ffprobe only; an ffmpeg that fails; one that writes nothing.
+  const fs::path none = temp_path("join_no_tools"), tools = temp_path("join_tools");
+  fs::remove_all(tools);
+  fs::create_directories(tools);
+  std::string ffprobe = run_capture("command -v ffprobe");
+  while (!ffprobe.empty() && ffprobe.back() == '\n') ffprobe.pop_back();
+  ASSERT_FALSE(ffprobe.empty());
+  fs::create_symlink(ffprobe, tools / "ffprobe");
+  for (const fs::path& d : {none, tools}) {
+    const JoinResult missing = join_video_parts({a.string(), b.string()}, a.string(), d.string());
+    EXPECT_FALSE(missing.ok);
+    const std::string prog = d == none ? "/ffprobe" : "/ffmpeg";
+    EXPECT_NE(missing.message.find(prog + " not found"), std::string::npos) << missing.message;
+    unchanged("no " + prog);
+  }
+  auto fake_ffmpeg = [&](const std::string& body) {
+    std::ofstream(tools / "ffmpeg") << "#!/bin/sh\n" << body << "\n";
+    fs::permissions(tools / "ffmpeg", fs::perms::owner_all);
+  };
+  fake_ffmpeg("echo 'boom' >&2; exit 1");
+  const JoinResult failing = join_video_parts({a.string(), b.string()}, a.string(), tools.string());
+  EXPECT_FALSE(failing.ok);
+  EXPECT_NE(failing.message.find("exit status 1): boom"), std::string::npos) << failing.message;
+  unchanged("ffmpeg fails");
+  fake_ffmpeg("exit 0");  // "succeeds" without writing
+  const JoinResult silent = join_video_parts({a.string(), b.string()}, a.string(), tools.string());
+  EXPECT_FALSE(silent.ok);
+  unchanged("ffmpeg writes nothing");
+  // "Succeeds" writing only the first part to its output (the last argument):
+  // the frame count finds it out.
+  fake_ffmpeg("for x in \"$@\"; do out=$x; done; cp " + shell_quote(a.string()) + " \"$out\"");
+  const JoinResult short_join = join_video_parts({a.string(), b.string()}, a.string(), tools.string());
+  EXPECT_FALSE(short_join.ok);
+  EXPECT_NE(short_join.message.find("has 10 frames, the parts 15"), std::string::npos) << short_join.message;
+  unchanged("ffmpeg writes the first part only");
+  fs::remove_all(tools);
+
+  const fs::path junk = dir / "junk.mp4";
+  std::ofstream(junk) << "not a video\n";
+  const JoinResult bad = join_video_parts({a.string(), junk.string()}, a.string());
+  EXPECT_FALSE(bad.ok);
+  EXPECT_NE(bad.message.find("junk.mp4"), std::string::npos) << bad.message;
+  fs::remove(junk);
+  unchanged("a part that is no video");
+
+  const JoinResult gone = join_video_parts({a.string(), (dir / "video_part3.mp4").string()}, a.string());
+  EXPECT_FALSE(gone.ok);
+  EXPECT_NE(gone.message.find("video_part3.mp4"), std::string::npos) << gone.message;
+  const JoinResult twice = join_video_parts({a.string(), a.string()}, a.string());
+  EXPECT_FALSE(twice.ok);
+  EXPECT_FALSE(join_video_parts({}, a.string()).ok);
+  unchanged("a missing part");
+  fs::remove_all(dir);
+}
+
 // A run folder to video.mp4; its PNG snapshot equals the frame rendered live.
 TEST(RenderRunFolder, VideoFromDumpAndSnapshotEqualToLiveFrame) {
   const fs::path dir = temp_path("run");
@@ -457,17 +743,11 @@ TEST(RenderRunFolder, VideoFromDumpAndSnapshotEqualToLiveFrame) {
   EXPECT_THROW(render_run_folder(dir.string(), ro), std::runtime_error);
 }
 
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
-
-// 993 discs (the stripes scenario) on 40 x 20 cm at the default size. The
-// budget is checked on the CPU time of one band (one thread), which other
-// processes on the machine do not change; the wall time on all of OpenCV's
-// threads is printed.
-TEST(RenderPerf, StripesFrameTakesAFewMilliseconds) {
+// 993 discs (the stripes scenario) on 40 x 20 cm at the default size, in
+// every colour mode, with and without rims: the frame has the layout's size,
+// a reused buffer and a fresh frame agree, and one band equals OpenCV's
+// thread count. (Its time per frame is benchmark/bench_render.cpp's.)
+TEST(RenderFrame, StripesSceneInEveryMode) {
   const Scenario sc =
       load_scenario(std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml", {});
   DiscState s = build_initial_state(sc);
@@ -477,32 +757,21 @@ TEST(RenderPerf, StripesFrameTakesAFewMilliseconds) {
     s.vy[i] = 9 * std::cos(1.3 * double(i));
   }
   const Model m = sc.model();
+  cv::Mat img;  // reused across modes, as a video's frames are
   for (ColorMode c : {ColorMode::Species, ColorMode::Speed}) {
     for (double rim : {1.0, 0.0}) {
       RenderOptions o;
       o.color = c;
       o.outline_px = rim;
       o.overlay_text = settings_text("reference", m, s);
-      cv::Mat img;
-      const int n = 60;
-      o.threads = 1;
-      render_frame_into(img, s, m.Lx, m.Ly, m.drive, 0, o);  // warm-up
-      const double c0 = thread_cpu_seconds();
-      for (int k = 0; k < n; ++k) render_frame_into(img, s, m.Lx, m.Ly, m.drive, k * 0.01, o);
-      const double cpu_ms = 1e3 * (thread_cpu_seconds() - c0) / n;
-      o.threads = 0;
-      const auto t0 = std::chrono::steady_clock::now();
-      for (int k = 0; k < n; ++k) render_frame_into(img, s, m.Lx, m.Ly, m.drive, k * 0.01, o);
-      const double wall_ms =
-          1e3 * std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n;
       const std::string what = std::string(c == ColorMode::Species ? "species" : "speed") +
                                (rim > 0 ? ", 1 px rim" : ", no rim");
-      std::printf("[ render ] %zu discs, %d x %d px, %s: %.2f ms CPU/frame on 1 thread, "
-                  "%.2f ms wall/frame on %d threads\n",
-                  s.size(), img.cols, img.rows, what.c_str(), cpu_ms, wall_ms,
-                  cv::getNumThreads());
-      EXPECT_EQ(img.size(), frame_layout(m.Lx, m.Ly, o).size);
-      EXPECT_LT(cpu_ms, 20.0) << what;  // aim "a few ms"; 20 leaves room for slower CPUs
+      o.threads = 1;
+      render_frame_into(img, s, m.Lx, m.Ly, m.drive, 0.03, o);
+      EXPECT_EQ(img.size(), frame_layout(m.Lx, m.Ly, o).size) << what;
+      EXPECT_EQ(cv::norm(img, render_frame(s, m, 0.03, o), cv::NORM_INF), 0.0) << what;
+      o.threads = 0;
+      EXPECT_EQ(cv::norm(img, render_frame(s, m, 0.03, o), cv::NORM_INF), 0.0) << what;
     }
   }
 }
