@@ -7,10 +7,11 @@
 #include "render/plot.hpp"
 #include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"
-#include "app/driver/run_observers.hpp"
+#include "app/driver/simulation.hpp"
 #include "app/io/output_folder.hpp"
-#include "app/io/summary.hpp"
-#include "app/setup/initial_state.hpp"
+#include "app/studies/study_sampler.hpp"
+#include "app/util/format.hpp"
+#include "physics/analysis/moments.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -21,6 +22,8 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
+#include <vector>
 
 namespace trayseg {
 
@@ -71,50 +74,78 @@ struct GapResult {
   double force = 0, force_err = 0;  // dyn
   double kT_small = 0;              // measured kT of the bath, mean of the block-end samples (erg)
   std::size_t small_discs = 0;
-  std::string error;
+  Outcome outcome;                  // how its run ended (not ok: the driver's message, as `trayseg run` prints it)
 };
 
+// The line-of-centres force of one block from its diagnostics (dyn).
+// Throws std::runtime_error: the driver ends the run with that message.
+double block_force(const DiscState& init, const Diagnostics& d, double Lx) {
+  double f[2][2] = {{0, 0}, {0, 0}};
+  int found = 0;
+  for (std::size_t q = 0; q < d.fixed_index.size(); ++q)
+    if (d.fixed_index[q] < 2) {
+      f[d.fixed_index[q]][0] = d.fixed_force_x[q];
+      f[d.fixed_index[q]][1] = d.fixed_force_y[q];
+      ++found;
+    }
+  if (found != 2) throw std::runtime_error("the backend did not report the forces on both fixed discs");
+  const double F =
+      line_of_centres_force(init.x[0], init.y[0], init.x[1], init.y[1], f[0][0], f[0][1], f[1][0], f[1][1], Lx);
+  if (!std::isfinite(F))
+    throw std::runtime_error("the force between the fixed discs is not finite (the integration blew up; a smaller "
+                             "run.dt fixes this)");
+  return F;
+}
+
+// One gap: equilibrate, then `blocks` blocks of run.duration / blocks,
+// each sampled at its end; the driver's guard checks the run as `trayseg run`'s.
 GapResult run_gap(const Scenario& s, double gap, double equilibrate, int blocks) {
   GapResult r;
   const DiscState init = build_fixed_pair_state(s, gap);
   r.small_discs = init.size() - 2;
-  auto b = make_backend(s, init, 1);
-  const double dt = b->model().dt;
-  b->advance(std::uint64_t(std::llround(equilibrate / dt)));
-  (void)b->take_diagnostics();
-  const std::uint64_t per_block = std::max<std::uint64_t>(1, std::llround(s.duration / blocks / dt));
-  double sum = 0, sum2 = 0;
-  for (int k = 0; k < blocks; ++k) {
-    b->advance(per_block);
-    const Diagnostics d = b->take_diagnostics();
-    double f[2][2] = {{0, 0}, {0, 0}};
-    int found = 0;
-    for (std::size_t q = 0; q < d.fixed_index.size(); ++q)
-      if (d.fixed_index[q] < 2) {
-        f[d.fixed_index[q]][0] = d.fixed_force_x[q];
-        f[d.fixed_index[q]][1] = d.fixed_force_y[q];
-        ++found;
-      }
-    if (found != 2) {
-      r.error = "the backend did not report the forces on both fixed discs";
-      return r;
-    }
-    const double F = line_of_centres_force(init.x[0], init.y[0], init.x[1], init.y[1], f[0][0], f[0][1],
-                                           f[1][0], f[1][1], s.Lx);
-    if (!std::isfinite(F)) {
-      r.error = "the force is not finite (the integration blew up; a smaller run.dt fixes this)";
-      return r;
-    }
-    sum += F;
-    sum2 += F * F;
-    DiscState now;
-    b->read_state(now);
-    r.kT_small += species_kinetics(now, b->model())[1].kT / blocks;
-  }
-  r.force = sum / blocks;
-  const double var = blocks > 1 ? std::max(0.0, (sum2 - sum * sum / blocks) / (blocks - 1)) : 0.0;
-  r.force_err = std::sqrt(var / blocks);
+  Simulation sim(make_backend(s, init, 1), study_options(guard_limits(s.init_max_overlap)));
+  r.outcome = sim.start();
+  if (!r.outcome.ok()) return r;
+  const std::uint64_t eq = sim.steps(equilibrate);
+  const std::uint64_t per_block = std::max<std::uint64_t>(1, sim.steps(s.duration / blocks));
+  const std::uint64_t end = eq + std::uint64_t(blocks) * per_block;
+  std::vector<double> force;  // per block (dyn)
+  GridSampler blocks_end(eq, per_block, end, /*diagnostics=*/true, [&](const Frame& f) {
+    if (f.step == eq) return;  // the equilibration's diagnostics: discarded
+    force.push_back(block_force(init, *f.diagnostics, s.Lx));
+    r.kT_small += species_kinetics(*f.state, sim.model())[1].kT / blocks;
+  });
+  sim.attach(blocks_end);
+  r.outcome = sim.run_until(end);
+  if (!r.outcome.ok()) return r;
+  const Moments m = moments(force);
+  r.force = m.mean;
+  r.force_err = m.sem;
   return r;
+}
+
+// A gap whose run did not complete ends the command as `trayseg run` ends a
+// failed run: "error: " + the driver's message on stderr, depletion.json
+// with status "failed", exit 1.
+int fail(const fs::path& out, const Scenario& s, double gap, const Outcome& r) {
+  nlohmann::ordered_json j;
+  j["scenario"] = s.source;
+  j["backend"] = s.backend;
+  j["status"] = "failed";
+  j["failure"] = r.message;
+  nlohmann::ordered_json d = {{"gap_cm", gap}, {"step", r.step}, {"time", r.time}, {"backend", s.backend}};
+  if (r.trip) {
+    d["disc"] = r.trip->disc;
+    d["dump_id"] = r.trip->disc + 1;
+    d["what"] = r.trip->what;
+    d["likely_cause"] = r.trip->cause;
+  }
+  j["failure_details"] = d;
+  std::ofstream(out / "depletion.json") << j.dump(2) << "\n";
+  std::cerr << "error: " << r.message << "\n";
+  std::cerr << "the run of gap " << gap << " cm failed (status \"failed\" in " << (out / "depletion.json").string()
+            << "); no depletion.csv\n";
+  return r.exit_code();
 }
 
 std::string figure_script(double Ds) {
@@ -173,8 +204,9 @@ int depletion_command(const DepletionOptions& o) {
       [&](std::size_t k) {
         try {
           res[k] = run_gap(s, gaps[k], o.equilibrate, o.blocks);
-        } catch (const std::exception& e) {
-          res[k].error = e.what();
+        } catch (const std::exception& e) {  // before its run started (the packing, the backend)
+          res[k].outcome.status = Outcome::Status::Error;
+          res[k].outcome.message = "gap " + format_number(gaps[k], "%g") + " cm: " + e.what();
         }
       },
       [&](std::size_t k, std::size_t d) {
@@ -183,11 +215,8 @@ int depletion_command(const DepletionOptions& o) {
                        res[k].force, res[k].force_err, d, gaps.size(),
                        std::chrono::duration<double>(clock::now() - t0).count());
       });
-  for (std::size_t k = 0; k < gaps.size(); ++k)
-    if (!res[k].error.empty()) {
-      std::cerr << "error: gap " << gaps[k] << " cm: " << res[k].error << "\n";
-      return kExitFailure;
-    }
+  for (std::size_t k = 0; k < gaps.size(); ++k)  // the first failed gap in --gaps order
+    if (!res[k].outcome.ok()) return fail(out, s, gaps[k], res[k].outcome);
 
   std::vector<double> F(gaps.size()), var_v(gaps.size(), 0.0);
   for (std::size_t k = 0; k < gaps.size(); ++k) F[k] = res[k].force;
@@ -222,6 +251,7 @@ int depletion_command(const DepletionOptions& o) {
   nlohmann::ordered_json j;
   j["scenario"] = s.source;
   j["backend"] = s.backend;
+  j["status"] = "completed";
   j["kT_erg"] = kT;
   double kT_measured = 0;
   for (const auto& r : res) kT_measured += r.kT_small / double(res.size());

@@ -11,6 +11,12 @@
 // than the force's correlation time, ~tau_s = 0.09 s). Gaps run concurrently,
 // one per core; the results do not depend on how many run at once.
 //
+// Each gap runs through a Simulation with the guard of `trayseg run`: a gap
+// whose run it stops (or that fails otherwise) ends the command as a failed
+// run ends: "error: " + the driver's message on stderr, depletion.json with
+// status "failed", the message (failure) and failure_details (gap_cm, disc,
+// step, time, backend, what, likely_cause), no depletion.csv, exit 1.
+//
 // F > 0 pushes the discs apart. The error of V adds the gaps' errors in
 // quadrature with the trapezoid weights (the gaps are independent runs).
 //
@@ -18,7 +24,7 @@
 //   depletion.csv   gap_cm, force_dyn, force_err_dyn, V_over_kT, V_err_over_kT,
 //                   small_discs, kT_small_measured_erg (per gap: the bath's
 //                   kT from M <|v - <v>|^2> / 2, mean of the block-end samples)
-//   depletion.json  kT (= Gamma / mu_s, the unit of V) and the bath's measured kT, the maximum and minimum of V/kT and their gaps,
+//   depletion.json  status ("completed" or "failed"), kT (= Gamma / mu_s, the unit of V) and the bath's measured kT, the maximum and minimum of V/kT and their gaps,
 //                   V(0)/kT, settings, wall time; the paper's expectation
 //   depletion.png   F(r) and V(r)/kT (gnuplot; depletion.gp beside it)
 //   scenario.toml   the resolved scenario
