@@ -8,6 +8,14 @@
 
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <string>
 
@@ -54,6 +62,41 @@ TEST(Stability, HardCasesMeetTheirExpectations) {
   EXPECT_NE(by.at("overlap-input-0.6 reference dt=6e-06")->message.find("overlaps disc 1"), std::string::npos);
   // Half the limit runs: the single-contact limit is not the dense state's.
   EXPECT_EQ(by.at("dt-0.5-limit reference dt=0.000255145")->status, "ok");
+}
+
+// A case the guard stops records the message `trayseg run` gives for the
+// same scenario at the same setting: the driver's, word for word. The run
+// samples its series at the case's check interval (1 ms), so that both
+// check the same steps; the case stops at step 70 of dt = 0.9 x the limit.
+TEST(Stability, StoppedCaseRecordsTheMessageOfRun) {
+  namespace fs = std::filesystem;
+  Options o;
+  o.quick = true;
+  o.progress = false;
+  o.only = "dt-0.9-limit";
+  const std::vector<Row> rows = run_cases(o);
+  ASSERT_EQ(rows.size(), 1u);
+  const Row& row = rows[0];
+  ASSERT_EQ(row.status, "stopped") << row.message;
+  ASSERT_EQ(row.setting.rfind("dt=", 0), 0u) << row.setting;
+  // The case's scenario (stability.cpp: the stripes point), as a file.
+  const fs::path dir = fs::temp_directory_path() / ("trayseg_test_stability_run_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "case.toml") << "[species.big]\narea_fraction = 0.30\n[species.small]\narea_fraction = 0.34\n";
+  const std::string cmd = std::string(TRAYSEG_BINARY) + " run " + (dir / "case.toml").string() + " --set run.dt=" +
+                          row.setting.substr(3) + " --set run.duration=0.4 --set run.series_interval=0.001" +
+                          " --threads 1 --no-video --no-progress --out " + (dir / "run").string() +
+                          " >/dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  EXPECT_EQ(WEXITSTATUS(rc), 1);
+  std::ifstream f(dir / "run" / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["status"], "failed");
+  EXPECT_EQ(j["failure_details"]["step"], row.steps);
+  EXPECT_EQ(std::string(j["failure"]), row.message);
+  fs::remove_all(dir);
 }
 
 }  // namespace

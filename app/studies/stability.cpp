@@ -7,11 +7,10 @@
 #include "app/util/parallel.hpp"
 #include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"
-#include "app/driver/run_observers.hpp"
+#include "app/driver/simulation.hpp"
 #include "app/io/output_folder.hpp"
-#include "app/io/summary.hpp"
-#include "app/setup/initial_state.hpp"
 #include "app/io/scenario.hpp"
+#include "app/studies/study_sampler.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -21,6 +20,8 @@
 #include <fstream>
 #include <functional>
 #include <iostream>
+#include <memory>
+#include <optional>
 #include <sstream>
 
 namespace trayseg::stability {
@@ -226,6 +227,38 @@ std::vector<Case> cases() {
   return c;
 }
 
+// One stage of a case through a Simulation: the guard of `trayseg run`
+// (`limits`), checked at every check_interval and at the end, where the row
+// also takes its largest overlap and kinetic energy. `st` is the stage's
+// initial state and becomes its final one; `t_offset` (s) the time at which
+// the stage starts, and then at which it ended. Returns the driver's
+// message if the run did not complete.
+std::optional<std::string> run_stage(const Case& c, std::unique_ptr<Backend> b, double duration,
+                                     const GuardLimits& limits, const Model& m, double e0, double& t_offset,
+                                     DiscState& st, Row& row) {
+  const double dt = b->model().dt;
+  const std::uint64_t every = std::max<std::uint64_t>(1, steps_of(c.check_interval, dt));
+  Simulation sim(std::move(b), study_options(limits, every));
+  const std::uint64_t total = std::max<std::uint64_t>(1, sim.steps(duration));
+  GridSampler checks(every, every, total, /*diagnostics=*/true, [&](const Frame& f) {
+    row.max_overlap = std::max(row.max_overlap, f.diagnostics->max_overlap);
+    row.energy = std::max(row.energy, mean_kinetic(*f.state, m) / e0);
+  }, /*at_end=*/true);
+  sim.attach(checks);
+  const Outcome r = sim.run_until(total);
+  row.steps += r.step;
+  row.t_end = t_offset + r.time;
+  st = sim.state();  // the final state, or the one the guard refused
+  if (!r.ok()) {
+    // The refused state counts too: the guard checked it, no sample took it.
+    row.max_overlap = std::max(row.max_overlap, sim.backend().max_overlap());
+    row.energy = std::max(row.energy, mean_kinetic(st, m) / e0);
+    return r.message;
+  }
+  t_offset = row.t_end;
+  return std::nullopt;
+}
+
 Row run_variant(const Case& c, const Variant& v, bool quick) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
@@ -307,25 +340,8 @@ Row run_variant(const Case& c, const Variant& v, bool quick) {
     } catch (const std::exception& e) {
       return finish("refused", e.what());
     }
-    const double dt = s.backend_dt();
-    const std::uint64_t total = std::max<std::uint64_t>(1, std::uint64_t(std::llround(s.duration / dt)));
-    const std::uint64_t every = std::max<std::uint64_t>(1, std::uint64_t(std::llround(c.check_interval / dt)));
-    while (b->step_count() < total) {
-      const std::uint64_t k = std::min(every, total - b->step_count());
-      b->advance(k);
-      row.steps += k;
-      b->read_state(st);
-      const double t = t_offset + b->time();
-      row.t_end = t;
-      const Diagnostics dg = b->take_diagnostics();
-      row.max_overlap = std::max(row.max_overlap, dg.max_overlap);
-      row.energy = std::max(row.energy, mean_kinetic(st, m) / e0);
-      if (auto trip = check_state(st, m, b->name(), limits))
-        return finish("stopped", describe(*trip, st, b->step_count(), t, b->name()));
-      if (auto trip = check_overlap(st, m, b->name(), dg.max_overlap, limits))
-        return finish("stopped", describe(*trip, st, b->step_count(), t, b->name()));
-    }
-    t_offset += b->time();
+    if (const std::optional<std::string> stop = run_stage(c, std::move(b), s.duration, limits, m, e0, t_offset, st, row))
+      return finish("stopped", (stage == 1 ? "the second stage: " : "") + *stop);
   }
   const bool within = row.max_overlap <= row.overlap_bound && row.energy <= kEnergyBound;
   return finish(within ? "ok" : "bounds",

@@ -1,14 +1,17 @@
 // `trayseg stability` (issue 6): the hard cases of both backends as a report.
 //
-// Each case builds a scenario and an initial state, runs it on a backend
-// (one thread) and checks the state every `check_every` steps with the run's
-// guard (app/driver/guard.hpp: finite, inside the tray, overlap below 0.5 D, speed
-// below 1e5 cm/s). A row records what happened:
+// Each case builds a scenario and an initial state and runs it on a backend
+// (one thread) through a Simulation (app/driver/simulation.hpp), whose guard
+// (app/driver/guard.hpp: finite, inside the tray, overlap below 0.5 D, speed
+// below 1e5 cm/s) checks the state at every check interval of the case. A
+// row records what happened:
 //   status: "ok" (ran to the end within the bounds below), "bounds" (ran to
 //     the end but beyond a bound), "stopped" (the guard stopped it: the
-//     message names the disc, the step and the likely cause) or "refused"
-//     (the scenario or initial state was refused before running: the message
-//     says why, as `trayseg run` would);
+//     message is the driver's, as `trayseg run` prints it, naming the disc,
+//     the step and the likely cause; in a case's second stage it starts
+//     "the second stage: " and counts steps from that stage's start) or
+//     "refused" (the scenario or initial state was refused before running:
+//     the message says why, as `trayseg run` would);
 //   max_overlap: the largest overlap / min(D_i, D_j) seen at the checks (1);
 //     bound: kOverlapBound (0.15), or twice the compressed start's
 //     init.max_overlap when larger;

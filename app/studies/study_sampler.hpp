@@ -13,25 +13,30 @@
 namespace trayseg {
 
 // Samples at the steps first + k every (k >= 0, every >= 1) up to `last`
-// (inclusive), calling `f` with each frame; with `diagnostics`, the
-// Simulation takes the backend's diagnostics at those steps.
+// (inclusive), and with `at_end` also at the target of every run_until,
+// calling `f` with each frame; with `diagnostics`, the Simulation takes the
+// backend's diagnostics at those steps.
 class GridSampler final : public Observer {
  public:
   GridSampler(std::uint64_t first, std::uint64_t every, std::uint64_t last, bool diagnostics,
-              std::function<void(const Frame&)> f)
-      : first_(first), every_(every > 0 ? every : 1), last_(last), diagnostics_(diagnostics), f_(std::move(f)) {}
+              std::function<void(const Frame&)> f, bool at_end = false)
+      : first_(first), every_(every > 0 ? every : 1), last_(last), diagnostics_(diagnostics), at_end_(at_end),
+        f_(std::move(f)) {}
   std::uint64_t next_sample(std::uint64_t step) const override {
     const std::uint64_t next = step < first_ ? first_ : first_ + ((step - first_) / every_ + 1) * every_;
     return next <= last_ ? next : kNever;
   }
+  bool samples_at_end() const override { return at_end_; }
   bool wants_diagnostics() const override { return diagnostics_; }
   void sample(const Frame& frame) override {
-    if (frame.step >= first_ && frame.step <= last_ && (frame.step - first_) % every_ == 0) f_(frame);
+    if (frame.first) return;  // Simulation::start: not a step of the grid
+    if ((at_end_ && frame.last) || (frame.step >= first_ && frame.step <= last_ && (frame.step - first_) % every_ == 0))
+      f_(frame);
   }
 
  private:
   std::uint64_t first_, every_, last_;
-  bool diagnostics_;
+  bool diagnostics_, at_end_;
   std::function<void(const Frame&)> f_;
 };
 
