@@ -17,6 +17,11 @@ add_library(trayseg_app STATIC
   io/tracked_file.cpp
   setup/initial_state.cpp
   studies/accuracy.cpp
+  studies/accuracy_cases.cpp
+  studies/accuracy_cost.cpp
+  studies/accuracy_errors.cpp
+  studies/accuracy_report.cpp
+  studies/accuracy_statistical.cpp
   studies/analyze.cpp
   studies/bench.cpp
   studies/compare.cpp

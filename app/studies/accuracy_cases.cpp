@@ -1,0 +1,185 @@
+// `trayseg accuracy`: the settings and the isolated, deterministic cases
+// (head-on collisions, the free disc on the driven tray, three-disc chains).
+#include "app/studies/accuracy_internal.hpp"
+
+#include "app/driver/backend_factory.hpp"
+#include "physics/analysis/observables.hpp"
+#include "physics/model/constants.hpp"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace trayseg::accuracy {
+
+using namespace detail;
+
+Model detail::isolated_model(double dt) {
+  Model m;
+  m.dt = dt;
+  m.drive = TrayDrive{0.0, 0.0};
+  m.Gamma = 0.0;
+  for (auto& s : m.species) s.drag = 1e-300;
+  return m;
+}
+
+double case_diameter(int species) { return species == 0 ? 1.0 : 0.7; }  // cm
+
+void push_case_disc(DiscState& d, int species, double x, double y, double vx, double vy) {
+  d.x.push_back(x); d.y.push_back(y); d.vx.push_back(vx); d.vy.push_back(vy);
+  d.diameter.push_back(case_diameter(species));
+  d.species.push_back(std::uint8_t(species));
+  d.fixed.push_back(0);
+}
+
+std::string Setting::label() const {
+  std::string s = backend + " dt=" + fmt(dt, "%g");
+  if (velocity_iterations > 0) s += " it=" + std::to_string(velocity_iterations);
+  if (substeps > 0) s += " sub=" + std::to_string(substeps);
+  return s;
+}
+
+std::unique_ptr<Backend> make_setting_backend(const Setting& s, Model m, const DiscState& init) {
+  m.dt = s.dt;
+  if (s.backend == "reference") return make_reference_backend(m, init, ReferenceOptions{});
+  if (s.backend == "box2d") {
+    Box2DOptions b;  // the other settings keep the backend's defaults (box2d_backend.hpp)
+    if (s.velocity_iterations > 0) b.velocity_iterations = s.velocity_iterations;
+    if (s.substeps > 0) b.substeps = s.substeps;
+    return make_box2d_backend(m, init, b);
+  }
+  throw std::invalid_argument("accuracy: no in-process backend '" + s.backend + "' (LAMMPS rows run as decks: lammps_peer.hpp)");
+}
+
+// ---- deterministic ----------------------------------------------------------
+
+std::string CollisionCase::name() const {
+  return std::string(species_name(a)) + "-" + (b < 0 ? "wall" : species_name(b)) + "@" + fmt(speed, "%g");
+}
+
+std::vector<CollisionCase> collision_cases() {
+  std::vector<CollisionCase> c;
+  const int pairs[5][2] = {{0, 0}, {0, 1}, {1, 1}, {0, -1}, {1, -1}};
+  for (const auto& p : pairs)
+    for (double v : {0.1, 1.0, 10.0, 100.0, 200.0}) c.push_back({p[0], p[1], v});
+  return c;
+}
+
+Collision measure_collision(const Setting& s, const CollisionCase& c) {
+  const Model m = isolated_model(s.dt);
+  const double gap = 0.01;  // cm between the surfaces at the start
+  const double Da = case_diameter(c.a), Db = c.b < 0 ? 0 : case_diameter(c.b);
+  DiscState d;
+  if (c.b < 0) {
+    push_case_disc(d, c.a, 20.0, Da / 2 + gap, 0.0, -c.speed);
+  } else {  // equal and opposite momenta
+    const double Ma = m.species[c.a].mass, Mb = m.species[c.b].mass;
+    push_case_disc(d, c.a, 20.0 - Da / 2 - gap / 2, 10.0, c.speed * Mb / (Ma + Mb), 0.0);
+    push_case_disc(d, c.b, 20.0 + Db / 2 + gap / 2, 10.0, -c.speed * Ma / (Ma + Mb), 0.0);
+  }
+  auto b = make_setting_backend(s, m, d);
+  DiscState st;
+  auto overlap = [&]() {
+    b->read_state(st);
+    return c.b < 0 ? Da / 2 - st.y[0] : (Da + Db) / 2 - std::fabs(st.x[1] - st.x[0]);
+  };
+  const double tc_law = (c.b < 0 ? m.wall(c.a) : m.pair(c.a, c.b)).contact_time;
+  const std::uint64_t max_steps = std::uint64_t((gap / c.speed + 20 * tc_law) / s.dt) + 100;
+  double prev = overlap(), t_in = -1, t_out = -1;
+  bool touched = false;
+  std::uint64_t k = 0;
+  for (; k < max_steps; ++k) {
+    b->advance(1);
+    const double now = overlap(), t = b->time();
+    if (prev <= 0 && now > 0) { t_in = t - s.dt * now / (now - prev); touched = true; }
+    if (prev > 0 && now <= 0 && touched) { t_out = t - s.dt * now / (now - prev); break; }
+    // An impulse solver (Box2D) may reverse the velocities without the
+    // reported state ever overlapping: an instantaneous contact, t_c = 0.
+    const double separating = c.b < 0 ? st.vy[0] : st.vx[1] - st.vx[0];
+    if (!touched && separating > 0) { t_in = t_out = t; break; }
+    prev = now;
+  }
+  Collision r;
+  if (t_out < 0) return r;  // never separated within 20 contact times
+  b->advance(5);
+  b->read_state(st);
+  r.e = c.b < 0 ? st.vy[0] / c.speed : (st.vx[1] - st.vx[0]) / c.speed;
+  r.tc = t_out - t_in;
+  return r;
+}
+
+Sinusoid fit_sinusoid(const std::vector<double>& t, const std::vector<double>& y, double w) {
+  Eigen::MatrixXd A(t.size(), 3);
+  Eigen::VectorXd b(t.size());
+  for (std::size_t k = 0; k < t.size(); ++k) {
+    A(Eigen::Index(k), 0) = std::sin(w * t[k]);
+    A(Eigen::Index(k), 1) = std::cos(w * t[k]);
+    A(Eigen::Index(k), 2) = 1.0;
+    b(Eigen::Index(k)) = y[k];
+  }
+  const Eigen::Vector3d p = A.colPivHouseholderQr().solve(b);
+  // a sin + b cos = U sin(wt - lag): a = U cos(lag), b = -U sin(lag)
+  return {std::hypot(p(0), p(1)), std::atan2(-p(1), p(0))};
+}
+
+FreeDisc measure_free_disc(const Setting& s, int species, int periods) {
+  Model m;  // the paper's drive (A = 1.2 cm, nu = 12 Hz), no noise
+  m.drive = kPaperDrive;
+  m.Gamma = 0.0;
+  m.dt = s.dt;
+  const double tau = m.species[species].mass / m.species[species].drag;
+  const FreeResponse u = free_response(m.drive, tau);
+  const double w = u.omega;
+  // Steady trajectory (eq. 5): v = U sin(wt - lag), x = x0 - U/w cos(wt - lag).
+  DiscState d;
+  push_case_disc(d, species, 20.0 - u.velocity_amplitude / w * std::cos(-u.lag), 10.0, u.velocity(0.0), 0.0);
+  auto b = make_setting_backend(s, m, d);
+  const double period = 1.0 / m.drive.frequency;
+  const std::uint64_t total = std::uint64_t(std::llround(periods * period / s.dt));
+  const std::uint64_t every = std::max<std::uint64_t>(1, total / (400 * std::uint64_t(periods)));
+  std::vector<double> t, vx, x;
+  DiscState st;
+  double unwrap = 0, prev = 0;
+  for (std::uint64_t n = 0; n < total; n += every) {
+    b->advance(every);
+    b->read_state(st);
+    if (!t.empty() && st.x[0] - prev > m.Lx / 2) unwrap -= m.Lx;
+    if (!t.empty() && st.x[0] - prev < -m.Lx / 2) unwrap += m.Lx;
+    prev = st.x[0];
+    t.push_back(b->time());
+    vx.push_back(st.vx[0]);
+    x.push_back(st.x[0] + unwrap);
+  }
+  const Sinusoid fv = fit_sinusoid(t, vx, w), fx = fit_sinusoid(t, x, w);
+  return {fv.amplitude, fv.lag, fx.amplitude, fx.lag};
+}
+
+std::string ChainCase::name() const { return std::string("chain-") + species_name(species); }
+std::vector<ChainCase> chain_cases() { return {{0}, {1}}; }
+
+std::array<double, 3> measure_chain(const Setting& s, const ChainCase& c) {
+  const Model m = isolated_model(s.dt);
+  const double D = case_diameter(c.species), v = 10.0, gap = 0.01;  // cm, cm/s, cm
+  DiscState d;
+  push_case_disc(d, c.species, 20.0 - D - gap, 10.0, v, 0.0);  // striker
+  push_case_disc(d, c.species, 20.0, 10.0, 0.0, 0.0);          // two touching discs
+  push_case_disc(d, c.species, 20.0 + D, 10.0, 0.0, 0.0);
+  auto b = make_setting_backend(s, m, d);
+  // Approach, then 20 pair contact times: the chain has separated long before.
+  const double t_end = gap / v + 20 * m.pair(c.species, c.species).contact_time;
+  b->advance(std::uint64_t(std::ceil(t_end / s.dt)));
+  DiscState st;
+  b->read_state(st);
+  return {st.vx[0] / v, st.vx[1] / v, st.vx[2] / v};
+}
+
+Deterministic measure_deterministic(const Setting& s) {
+  Deterministic r;
+  for (int sp = 0; sp < kSpeciesCount; ++sp) r.free[std::size_t(sp)] = measure_free_disc(s, sp);
+  for (const auto& c : collision_cases()) r.collisions.push_back(measure_collision(s, c));
+  for (const auto& c : chain_cases()) r.chains.push_back(measure_chain(s, c));
+  return r;
+}
+
+}  // namespace trayseg::accuracy

@@ -1,0 +1,184 @@
+// `trayseg accuracy`: the runs on the scene, an ensemble per setting: the
+// statistical observables (kT, wall pressure, g(r)) and the segregation
+// after a fixed time.
+#include "app/studies/accuracy_internal.hpp"
+
+#include "app/driver/backend_factory.hpp"
+#include "app/driver/guard.hpp"
+#include "physics/analysis/moments.hpp"
+#include "physics/analysis/observables.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace trayseg::accuracy {
+
+using namespace detail;
+
+// ---- statistical ------------------------------------------------------------
+
+StatRun measure_stat_run(const Setting& s, const Model& scene, const DiscState& init,
+                         const StatOptions& o) {
+  Model m = scene;
+  m.dt = s.dt;
+  StatRun r;
+  auto b = make_setting_backend(s, m, init);
+  const auto steps = [&](double t) { return std::max<std::uint64_t>(1, std::uint64_t(std::llround(t / s.dt))); };
+  const GuardLimits limits = guard_limits(0.0);
+  DiscState st;
+  auto healthy = [&]() {
+    b->read_state(st);
+    if (auto trip = check_state(st, m, b->name(), limits)) {
+      r.ok = false;
+      r.failure = describe(*trip, st, b->step_count(), b->time(), b->name());
+    }
+    return r.ok;
+  };
+  b->advance(steps(o.equilibrate));
+  if (!healthy()) return r;
+  b->take_diagnostics();
+  const std::uint64_t end = steps(o.duration), every = steps(o.sample_interval);
+  int samples = 0;
+  std::array<double, kSpeciesCount> kT{};
+  while (b->step_count() + every <= end) {
+    b->advance(every);
+    if (!healthy()) return r;
+    const auto k = species_kinetics(st, m);
+    for (int sp = 0; sp < kSpeciesCount; ++sp) kT[std::size_t(sp)] += k[std::size_t(sp)].kT;
+    r.gr.add(big_pair_correlation(st, m.Lx, m.Ly));
+    ++samples;
+  }
+  const Diagnostics dg = b->take_diagnostics();
+  if (samples == 0) {
+    r.ok = false;
+    r.failure = "no sample between equilibrate and duration";
+    return r;
+  }
+  for (int sp = 0; sp < kSpeciesCount; ++sp) r.kT[std::size_t(sp)] = kT[std::size_t(sp)] / samples;
+  r.pressure = (dg.wall_force_bottom + dg.wall_force_top) / (2 * m.Lx);
+  return r;
+}
+
+Statistical ensemble(const std::vector<StatRun>& runs) {
+  Statistical e;
+  std::vector<const StatRun*> ok;
+  for (const auto& r : runs) (r.ok ? ok.push_back(&r) : void(++e.failed));
+  e.runs = int(ok.size());
+  if (ok.empty()) return e;
+  auto mean_se = [&](auto get, double& mean, double& se) {
+    std::vector<double> v;
+    for (const auto* r : ok) v.push_back(get(*r));
+    const Moments m = moments(v);
+    mean = m.mean;
+    se = m.sem;
+  };
+  for (int sp = 0; sp < kSpeciesCount; ++sp)
+    mean_se([sp](const StatRun& r) { return r.kT[std::size_t(sp)]; }, e.kT[std::size_t(sp)], e.kT_se[std::size_t(sp)]);
+  mean_se([](const StatRun& r) { return r.pressure; }, e.pressure, e.pressure_se);
+  const std::size_t bins = ok.front()->gr.g.size();
+  e.r = ok.front()->gr.r;
+  e.g.assign(bins, 0.0);
+  e.g_se.assign(bins, 0.0);
+  for (std::size_t k = 0; k < bins; ++k) {
+    double m = 0, se = 0;
+    mean_se([k](const StatRun& r) { return k < r.gr.g.size() && std::isfinite(r.gr.g[k]) ? r.gr.g[k] : 0.0; }, m, se);
+    e.g[k] = m;
+    e.g_se[k] = se;
+  }
+  return e;
+}
+
+// ---- segregation after a fixed time ------------------------------------------
+
+Setting parse_setting(const std::string& spec) {
+  const auto bad = [&](const std::string& why) {
+    return std::invalid_argument("--segregation " + spec + ": " + why +
+                                 "; allowed: reference:DT or box2d:DT:ITERATIONS:SUBSTEPS (DT in s), "
+                                 "e.g. reference:6e-6 box2d:1e-3:8:1");
+  };
+  std::vector<std::string> part;
+  std::size_t from = 0;
+  for (std::size_t at; (at = spec.find(':', from)) != std::string::npos; from = at + 1) part.push_back(spec.substr(from, at - from));
+  part.push_back(spec.substr(from));
+  auto number = [&](const std::string& t, const char* what) {
+    std::size_t used = 0;
+    double v = kNaN;
+    try {
+      v = std::stod(t, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (t.empty() || used != t.size() || !std::isfinite(v)) throw bad(std::string("'") + t + "' is not a number (" + what + ")");
+    return v;
+  };
+  auto count = [&](const std::string& t, const char* what) {
+    const double v = number(t, what);
+    if (v != std::floor(v) || v < 1 || v > 100) throw bad(std::string(what) + " " + t + " is not a whole number in 1..100");
+    return int(v);
+  };
+  Setting s;
+  s.backend = part[0];
+  if (s.backend == "reference" && part.size() == 2) {
+    s.dt = number(part[1], "dt");
+  } else if (s.backend == "box2d" && part.size() == 4) {
+    s.dt = number(part[1], "dt");
+    s.velocity_iterations = count(part[2], "velocity iterations");
+    s.substeps = count(part[3], "sub-steps");
+  } else if (s.backend == "lammps") {
+    throw bad("LAMMPS rows run as exported decks; their segregation is not measured");
+  } else {
+    throw bad("not a setting");
+  }
+  if (!(s.dt > 0)) throw bad("dt must be > 0 (s)");
+  return s;
+}
+
+SegregationRun measure_segregation_run(const Setting& s, const Model& scene, const DiscState& init, double duration) {
+  Model m = scene;
+  m.dt = s.dt;
+  SegregationRun r;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto b = make_setting_backend(s, m, init);
+  const std::uint64_t end = std::max<std::uint64_t>(1, std::uint64_t(std::llround(duration / s.dt)));
+  const std::uint64_t chunk = std::max<std::uint64_t>(1, std::uint64_t(std::llround(1.0 / s.dt)));  // 1 s of tray time
+  const GuardLimits limits = guard_limits(0.0);
+  DiscState st;
+  while (b->step_count() < end) {  // checked every simulated second: a blow-up stops the run early
+    b->advance(std::min(chunk, end - b->step_count()));
+    b->read_state(st);
+    if (auto trip = check_state(st, m, b->name(), limits)) {
+      r.ok = false;
+      r.failure = describe(*trip, st, b->step_count(), b->time(), b->name());
+      return r;
+    }
+  }
+  r.order = segregation_order(st, m.Lx, m.Ly).order;
+  r.m_star = stripe_pattern(big_structure_factor(st, m.Lx, m.Ly), m.Lx).m_star;
+  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return r;
+}
+
+SegregationEnsemble segregation_ensemble(const std::vector<SegregationRun>& runs) {
+  SegregationEnsemble e;
+  std::vector<double> order, mstar, wall;
+  for (const auto& r : runs) {
+    if (!r.ok) {
+      ++e.failed;
+      continue;
+    }
+    order.push_back(r.order);
+    mstar.push_back(double(r.m_star));
+    wall.push_back(r.wall_s);
+  }
+  e.wall_s = moments(wall).mean;
+  e.runs = int(order.size());
+  const Moments o = moments(order), ms = moments(mstar);
+  e.order = o.mean;
+  e.order_se = o.sem;
+  e.m_star = ms.mean;
+  e.m_star_se = ms.sem;
+  return e;
+}
+
+}  // namespace trayseg::accuracy
