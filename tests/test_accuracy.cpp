@@ -2,9 +2,15 @@
 // answers, the Pareto front, the recommendation rule, and a smoke run of the
 // command on a tiny ladder.
 #include "app/studies/accuracy.hpp"
+#include "app/io/scenario.hpp"
+#include "app/setup/initial_state.hpp"
+#include "app/util/format.hpp"
 #include "helpers.hpp"
+#include "physics/model/contact_law.hpp"
 
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <filesystem>
@@ -236,6 +242,38 @@ TEST(AccuracySegregation, EnsembleOfRuns) {
   EXPECT_NEAR(e.order_se, 0.01 / std::sqrt(3.0), 1e-12);  // sd 0.01
   EXPECT_NEAR(e.m_star, 14.0 / 3.0, 1e-12);
   EXPECT_NEAR(e.m_star_se, std::sqrt(1.0 / 3.0) / std::sqrt(3.0), 1e-12);  // sd^2 = (4/9 + 1/9 + 1/9) / 2
+}
+
+// A run the guard stops is a measured result whose failure is the message
+// `trayseg run` prints for the same scenario at the same setting: the
+// reference at 0.9 x its stability limit blows up on the stripes scene
+// before the first check of the guard (step 100), which both make there
+// (run's series and dumps sample later).
+TEST(AccuracyStatistical, StoppedRunRecordsTheMessageOfRun) {
+  namespace fs = std::filesystem;
+  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
+  const Scenario scene = load_scenario(scen, {});
+  const std::string dt = format_number(0.9 * contact_limits(scene.model()).stability_limit, "%.6g");
+  StatOptions o;
+  o.seeds = 1;
+  o.duration = 0.2;
+  o.equilibrate = 0.1;
+  o.sample_interval = 0.05;
+  const StatRun r = measure_stat_run({"reference", std::stod(dt), 0, 0}, scene.model(), build_initial_state(scene), o,
+                                     guard_limits(scene.init_max_overlap));
+  ASSERT_FALSE(r.ok);
+  const fs::path out = fs::temp_directory_path() / ("trayseg_accuracy_stopped_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const std::string log = run_capture(std::string(TRAYSEG_BINARY) + " run " + scen + " --set run.dt=" + dt +
+                                      " --set run.duration=0.2 --threads 1 --no-video --no-progress --out " +
+                                      out.string() + " 2>&1; echo rc=$?");
+  EXPECT_NE(log.find("rc=1"), std::string::npos) << log;
+  std::ifstream f(out / "summary.json");
+  const nlohmann::json j = nlohmann::json::parse(f);
+  EXPECT_EQ(j["status"], "failed");
+  EXPECT_EQ(j["failure_details"]["step"], 100);
+  EXPECT_EQ(std::string(j["failure"]), r.failure);
+  fs::remove_all(out);
 }
 
 TEST(AccuracySegregation, ParsesSettings) {

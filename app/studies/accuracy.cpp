@@ -3,13 +3,14 @@
 
 #include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"
+#include "app/driver/simulation.hpp"
 #include "app/io/output_folder.hpp"
 #include "app/io/scenario.hpp"
 #include "app/setup/initial_state.hpp"
 #include "app/studies/lammps_peer.hpp"
+#include "app/studies/study_sampler.hpp"
 #include "app/util/parallel.hpp"
 #include "physics/model/contact_law.hpp"
-#include "physics/reference/reference_backend.hpp"
 #include "render/plot.hpp"
 
 #include <algorithm>
@@ -19,6 +20,10 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace trayseg::accuracy {
 
@@ -42,235 +47,301 @@ void run_jobs(std::vector<Job>& jobs, int threads, bool progress) {
                });
 }
 
+// The input checks before any work: the message of the first bad option, or "".
+std::string check_options(const AccuracyOptions& o, const Model& scene_model) {
+  if (o.reference_dt.empty()) return "--reference-dt: give at least one time step (s)";
+  const double limit = contact_limits(scene_model).stability_limit;
+  for (double dt : o.reference_dt)
+    if (!(dt > 0) || dt > limit)
+      return "--reference-dt " + fmt(dt, "%g") + ": allowed 0 < dt <= " + fmt(limit, "%.3g") +
+             " s (the reference's stability limit for the stiffest contact)";
+  for (double dt : o.lammps_dt)
+    if (!(dt > 0) || dt > limit)
+      return "--lammps-dt " + fmt(dt, "%g") + ": allowed 0 < dt <= " + fmt(limit, "%.3g") +
+             " s (the deck integrates the same springs as the reference)";
+  for (double dt : o.box2d_dt)
+    if (!(dt > 0) || dt > 0.05) return "--box2d-dt " + fmt(dt, "%g") + ": allowed 0 < dt <= 0.05 s";
+  for (int it : o.box2d_iterations)
+    if (it < 1 || it > 100) return "--box2d-iterations " + std::to_string(it) + ": allowed 1..100";
+  for (int su : o.box2d_substeps)
+    if (su < 1 || su > 64) return "--box2d-substeps " + std::to_string(su) + ": allowed 1..64";
+  if (!(o.cost_seconds > 0)) return "--cost-seconds " + fmt(o.cost_seconds, "%g") + ": must be > 0 (s)";
+  if (o.stat.seeds < 1) return "--seeds " + std::to_string(o.stat.seeds) + ": at least 1";
+  if (!(o.stat.equilibrate >= 0) || !(o.stat.duration > o.stat.equilibrate))
+    return "--duration " + fmt(o.stat.duration, "%g") + " / --equilibrate " + fmt(o.stat.equilibrate, "%g") +
+           ": need 0 <= equilibrate < duration (s)";
+  if (!(o.stat.sample_interval > 0) || o.stat.sample_interval > o.stat.duration - o.stat.equilibrate)
+    return "--sample-interval " + fmt(o.stat.sample_interval, "%g") + ": need 0 < interval <= duration - equilibrate (s)";
+  if (o.jobs < 1) return "--jobs " + std::to_string(o.jobs) + ": at least 1";
+  const SegregationStage& sg = o.segregation;
+  if (!sg.settings.empty()) {
+    if (sg.seeds < 1) return "--segregation-seeds " + std::to_string(sg.seeds) + ": at least 1";
+    if (sg.first_seed < 0) return "--segregation-first-seed " + std::to_string(sg.first_seed) + ": at least 0";
+    if (!(sg.duration > 0)) return "--segregation-time " + fmt(sg.duration, "%g") + ": must be > 0 (s)";
+  }
+  return "";
+}
+
+// Everything one accuracy run measures, filled stage by stage.
+struct Study {
+  Study(const AccuracyOptions& options, fs::path folder) : o(options), out(std::move(folder)) {}
+  const AccuracyOptions& o;
+  fs::path out;
+  Scenario scene;
+  Model scene_model;
+  GuardLimits guard;                    // the scene's, as `trayseg run`'s
+  LammpsPeer peer;
+  std::string lammps_note;              // why there are no LAMMPS rows, if asked for and missing
+  std::vector<Setting> settings;        // the rows, in order; the first is the converged reference
+  std::vector<std::size_t> seg_rows;    // the rows of the --segregation settings, in their order
+  std::vector<Measurement> ms;          // per row
+  std::map<std::uint64_t, DiscState> packed;                 // each seed's packed state of the scene
+  std::vector<std::vector<StatRun>> stat_runs;               // per row and seed
+  std::vector<std::vector<SegregationRun>> seg_runs;         // per segregation setting and seed
+};
+
+// The swept settings (reference ladder ascending, Box2D, LAMMPS if found)
+// and the rows of the segregation settings. Returns the message of a bad
+// --segregation setting, or "".
+std::string make_settings(Study& st) {
+  const AccuracyOptions& o = st.o;
+  std::vector<double> ref_dt = o.reference_dt;
+  std::sort(ref_dt.begin(), ref_dt.end());
+  for (double dt : ref_dt) st.settings.push_back({"reference", dt, 0, 0});
+  for (double dt : o.box2d_dt)
+    for (int it : o.box2d_iterations)
+      for (int su : o.box2d_substeps) st.settings.push_back({"box2d", dt, it, su});
+  // LAMMPS rows: exported decks run by `lmp` (app/studies/lammps_peer.hpp).
+  st.peer = LammpsPeer{o.lammps ? find_lammps() : std::string(), st.out / "lammps"};
+  if (o.lammps && st.peer.lmp.empty()) {
+    st.lammps_note = "LAMMPS not found (no `lmp` on PATH, TRAYSEG_LMP not set): no LAMMPS rows. "
+                     "Install Debian's lammps package (.ci/setup does).";
+    std::cerr << "warning: " << st.lammps_note << "\n";
+  }
+  if (!st.peer.lmp.empty())
+    for (double dt : o.lammps_dt) st.settings.push_back({"lammps", dt, 0, 0});
+  // The segregation settings: each one of the swept settings (its cost is measured there).
+  for (const std::string& spec : o.segregation.settings) {
+    Setting want;
+    try {
+      want = parse_setting(spec);
+    } catch (const std::invalid_argument& e) {
+      return e.what();
+    }
+    const auto found = std::size_t(std::find(st.settings.begin(), st.settings.end(), want) - st.settings.begin());
+    if (found == st.settings.size())
+      return "--segregation " + spec + ": not among the swept settings; add its dt to --" + want.backend + "-dt" +
+             (want.backend == "box2d" ? " (and its iterations and sub-steps to --box2d-iterations, --box2d-substeps)"
+                                      : "");
+    if (std::find(st.seg_rows.begin(), st.seg_rows.end(), found) != st.seg_rows.end())
+      return "--segregation " + spec + ": given twice";
+    st.seg_rows.push_back(found);
+  }
+  return "";
+}
+
+// The subfolder of a LAMMPS row's decks.
+std::string folder(const Setting& st) {
+  std::string n = st.label();
+  for (char& c : n)
+    if (c == ' ' || c == '=') c = '_';
+  return n;
+}
+
+// A state of the scene past its first contacts, for the cost runs: 0.2 s of
+// the reference at dt = 2.5e-5 s. Throws std::runtime_error with the
+// driver's message if the guard stops it.
+DiscState warm_state(const Study& st, const DiscState& init) {
+  Model m = st.scene_model;
+  m.dt = 2.5e-5;  // s: past the first contacts quickly
+  Simulation sim(make_backend(BackendSpec{}, m, init), study_options(st.guard));
+  const Outcome r = sim.run_for(0.2);
+  if (!r.ok()) throw std::runtime_error(r.message);
+  return sim.state();
+}
+
+// 1. Cost: one setting at a time, nothing else running in this process.
+void measure_costs(Study& st) {
+  const AccuracyOptions& o = st.o;
+  const DiscState warm = warm_state(st, build_initial_state(st.scene));
+  if (o.progress) std::fprintf(stderr, "accuracy: cost of %zu settings, %g s each\n", st.settings.size(), o.cost_seconds);
+  for (auto& m : st.ms) {
+    const std::string label = m.setting.label();
+    if (m.setting.backend != "lammps") {
+      m.cost = measure_cost(m.setting, st.scene_model, warm, o.cost_seconds, st.guard);
+      if (!m.cost.stable) std::fprintf(stderr, "note: %s: cost run stopped: %s\n", label.c_str(), m.cost.failure.c_str());
+    } else {
+      try {
+        m.cost = measure_lammps_cost(st.peer, m.setting.dt, st.scene, warm, o.cost_seconds,
+                                     st.peer.work / folder(m.setting) / "cost");
+      } catch (const std::exception& e) {  // the row stays, unmeasured and marked unstable
+        m.cost.stable = false;
+        m.cost.failure = e.what();
+        std::fprintf(stderr, "note: %s: cost run failed: %s\n", label.c_str(), e.what());
+      }
+    }
+    if (o.progress)
+      std::fprintf(stderr, "  %s: %.3g wall s per simulated s, %.3g particle-steps/s%s\n", label.c_str(),
+                   m.cost.wall_per_sim_s, m.cost.particle_steps_per_s, m.cost.stable ? "" : " (UNSTABLE)");
+  }
+}
+
+// The segregation runs: seed k's packed state and noise, at each chosen setting.
+void add_segregation_jobs(Study& st, std::vector<Job>& jobs) {
+  const SegregationStage& sg = st.o.segregation;
+  st.seg_runs.assign(st.seg_rows.size(), std::vector<SegregationRun>(std::size_t(sg.seeds)));
+  for (std::size_t j = 0; j < st.seg_rows.size(); ++j)
+    for (int k = 0; k < sg.seeds; ++k) {
+      const Setting& setting = st.settings[st.seg_rows[j]];
+      jobs.push_back({[&st, &setting, &sg, j, k]() {
+                        Model m = st.scene_model;
+                        m.seed = std::uint64_t(sg.first_seed + k);
+                        st.seg_runs[j][std::size_t(k)] =
+                            measure_segregation_run(setting, m, st.packed.at(m.seed), sg.duration, st.guard);
+                      },
+                      "segregation seed " + std::to_string(sg.first_seed + k) + " " + setting.label()});
+    }
+  if (!st.seg_rows.empty() && st.o.progress) {
+    double cpu = 0;
+    for (std::size_t i : st.seg_rows) cpu += st.ms[i].cost.wall_per_sim_s * sg.duration * sg.seeds;
+    std::fprintf(stderr, "accuracy: segregation stage, %zu settings x %d seeds x %g s: about %.2g CPU hours\n",
+                 st.seg_rows.size(), sg.seeds, sg.duration, cpu / 3600);
+  }
+}
+
+// Row i's deterministic cases and its ensemble runs.
+void add_setting_jobs(Study& st, std::size_t i, std::vector<Job>& jobs) {
+  const Setting& setting = st.settings[i];
+  const bool lmp = setting.backend == "lammps";
+  const fs::path dir = st.peer.work / folder(setting);
+  jobs.push_back({[&st, i, lmp, dir]() {
+                    Measurement& m = st.ms[i];
+                    if (!lmp) {
+                      m.det = measure_deterministic(m.setting);
+                      for (const std::string& f : m.det.failures)
+                        std::fprintf(stderr, "note: %s: stopped: %s\n", m.setting.label().c_str(), f.c_str());
+                      return;
+                    }
+                    try {  // a failed deck leaves the row's deterministic errors unmeasured
+                      m.det = measure_lammps_deterministic(st.peer, m.setting.dt, dir / "deterministic");
+                    } catch (const std::exception& e) {
+                      std::fprintf(stderr, "note: %s: deterministic decks failed: %s\n", m.setting.label().c_str(),
+                                   e.what());
+                    }
+                  },
+                  "deterministic " + setting.label()});
+  if (!st.o.statistical) return;
+  for (int k = 0; k < st.o.stat.seeds; ++k)
+    jobs.push_back({[&st, &setting, i, k, lmp, dir]() {
+                      const std::uint64_t seed = std::uint64_t(k + 1);
+                      StatRun& r = st.stat_runs[i][std::size_t(k)];
+                      if (lmp) {
+                        r = measure_lammps_stat_run(st.peer, setting.dt, st.scene, st.packed.at(seed), seed, st.o.stat,
+                                                    dir / ("seed" + std::to_string(seed)));
+                        return;
+                      }
+                      Model m = st.scene_model;
+                      m.seed = seed;
+                      r = measure_stat_run(setting, m, st.packed.at(seed), st.o.stat, st.guard);
+                    },
+                    "ensemble seed " + std::to_string(k + 1) + " " + setting.label()});
+}
+
+// 2. Deterministic, statistical and segregation measurements, `jobs` at a time.
+void measure_the_rest(Study& st) {
+  const AccuracyOptions& o = st.o;
+  const SegregationStage& sg = o.segregation;
+  // Each seed's packed state of the scene, built once for both ensembles.
+  auto add_seeds = [&](int first, int count) {
+    for (int k = 0; k < count; ++k) {
+      Scenario s = st.scene;
+      s.seed = std::uint64_t(first + k);
+      if (!st.packed.count(s.seed)) st.packed[s.seed] = build_initial_state(s);
+    }
+  };
+  if (o.statistical) add_seeds(1, o.stat.seeds);
+  if (!st.seg_rows.empty()) add_seeds(sg.first_seed, sg.seeds);
+  st.stat_runs.assign(st.settings.size(), std::vector<StatRun>(std::size_t(o.stat.seeds)));
+  std::vector<Job> jobs;
+  add_segregation_jobs(st, jobs);
+  for (std::size_t i = 0; i < st.settings.size(); ++i) add_setting_jobs(st, i, jobs);
+  // Longest first (segregation, then ensemble runs; within each, smallest dt,
+  // then more sub-steps) so the pool ends together.
+  auto rank = [](const Job& j) { return j.what.rfind("segregation", 0) == 0 ? 0 : j.what.rfind("ensemble", 0) == 0 ? 1 : 2; };
+  std::stable_sort(jobs.begin(), jobs.end(), [&](const Job& a, const Job& b) { return rank(a) < rank(b); });
+  if (o.progress) std::fprintf(stderr, "accuracy: %zu measurements on %d workers\n", jobs.size(), o.jobs);
+  run_jobs(jobs, o.jobs, o.progress);
+  for (std::size_t i = 0; o.statistical && i < st.settings.size(); ++i) {
+    st.ms[i].stat = ensemble(st.stat_runs[i]);
+    for (const auto& r : st.stat_runs[i])
+      if (!r.ok) std::fprintf(stderr, "note: %s: a run failed: %s\n", st.settings[i].label().c_str(), r.failure.c_str());
+  }
+  for (std::size_t j = 0; j < st.seg_rows.size(); ++j) {
+    st.ms[st.seg_rows[j]].seg = segregation_ensemble(st.seg_runs[j]);
+    for (const auto& r : st.seg_runs[j])
+      if (!r.ok)
+        std::fprintf(stderr, "note: %s: a segregation run failed: %s\n", st.settings[st.seg_rows[j]].label().c_str(),
+                     r.failure.c_str());
+  }
+}
+
+// 3. Rows, Pareto fronts, files. `t_start`: when the command started.
+void write_report(const Study& st, std::chrono::steady_clock::time_point t_start) {
+  const fs::path& out = st.out;
+  const std::vector<Measurement>& ms = st.ms;
+  std::vector<AccuracyRow> rows;
+  const Measurement* seg_base = st.seg_rows.empty() ? nullptr : &ms[st.seg_rows.front()];
+  for (const auto& m : ms) rows.push_back(make_row(m, ms.front(), seg_base));
+  mark_pareto(rows);
+  write_measurements(out / "measurements.csv", ms);
+  write_csv(out / "speed_vs_error.csv", rows);
+  if (!st.seg_rows.empty())
+    write_segregation_runs(out / "segregation.csv", st.settings, st.seg_rows, st.seg_runs, st.o.segregation.first_seed);
+  std::vector<Measurement> ref_ladder;
+  std::vector<AccuracyRow> ref_rows;
+  for (std::size_t i = 0; i < ms.size(); ++i)
+    if (ms[i].setting.backend == "reference") {
+      ref_ladder.push_back(ms[i]);
+      ref_rows.push_back(rows[i]);
+    }
+  write_pareto_dat(out / "speed_vs_error_pareto.dat", rows);
+  const PlotResult plot = gnuplot_figure(out, "speed_vs_error", plot_script(rows));
+  if (!plot.ok) std::cerr << "warning: speed_vs_error.png not drawn: " << plot.message << "\n";
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  const std::string md = markdown(rows, default_tolerances(), st.o, convergence_section(ref_ladder, ref_rows),
+                                  segregation_section(ms, rows, st.seg_rows, st.o), wall, st.lammps_note);
+  std::ofstream(out / "speed_vs_error.md") << md;
+  std::cout << md;
+  std::cerr << "wrote " << out.string() << "/speed_vs_error.{csv,md,png,gp}, measurements.csv"
+            << (st.seg_rows.empty() ? "" : ", segregation.csv") << " in " << fmt(wall, "%.0f") << " s\n";
+}
+
 }  // namespace
 
 int accuracy_command(const AccuracyOptions& o) {
-  using clock = std::chrono::steady_clock;
-  const auto t_start = clock::now();
+  const auto t_start = std::chrono::steady_clock::now();
   auto bad = [](const std::string& msg) {
     std::cerr << "error: " << msg << "\n";
     return kExitBadInput;
   };
   // Input checks before any work.
-  const fs::path out = o.out.empty() ? fs::path("runs/accuracy") : fs::path(o.out);
-  Scenario scene;
+  Study st(o, o.out.empty() ? fs::path("runs/accuracy") : fs::path(o.out));
   try {
-    scene = load_for_output(o.scenario, o.overrides, out, o.force);
+    st.scene = load_for_output(o.scenario, o.overrides, st.out, o.force);
   } catch (const ScenarioError& e) {
     return bad(e.what());
   }
-  const Model scene_model = scene.model();
-  if (o.reference_dt.empty()) return bad("--reference-dt: give at least one time step (s)");
-  const double limit = contact_limits(scene_model).stability_limit;
-  for (double dt : o.reference_dt)
-    if (!(dt > 0) || dt > limit)
-      return bad("--reference-dt " + fmt(dt, "%g") + ": allowed 0 < dt <= " + fmt(limit, "%.3g") +
-                 " s (the reference's stability limit for the stiffest contact)");
-  for (double dt : o.lammps_dt)
-    if (!(dt > 0) || dt > limit)
-      return bad("--lammps-dt " + fmt(dt, "%g") + ": allowed 0 < dt <= " + fmt(limit, "%.3g") +
-                 " s (the deck integrates the same springs as the reference)");
-  for (double dt : o.box2d_dt)
-    if (!(dt > 0) || dt > 0.05) return bad("--box2d-dt " + fmt(dt, "%g") + ": allowed 0 < dt <= 0.05 s");
-  for (int it : o.box2d_iterations)
-    if (it < 1 || it > 100) return bad("--box2d-iterations " + std::to_string(it) + ": allowed 1..100");
-  for (int su : o.box2d_substeps)
-    if (su < 1 || su > 64) return bad("--box2d-substeps " + std::to_string(su) + ": allowed 1..64");
-  if (!(o.cost_seconds > 0)) return bad("--cost-seconds " + fmt(o.cost_seconds, "%g") + ": must be > 0 (s)");
-  if (o.stat.seeds < 1) return bad("--seeds " + std::to_string(o.stat.seeds) + ": at least 1");
-  if (!(o.stat.equilibrate >= 0) || !(o.stat.duration > o.stat.equilibrate))
-    return bad("--duration " + fmt(o.stat.duration, "%g") + " / --equilibrate " + fmt(o.stat.equilibrate, "%g") +
-               ": need 0 <= equilibrate < duration (s)");
-  if (!(o.stat.sample_interval > 0) || o.stat.sample_interval > o.stat.duration - o.stat.equilibrate)
-    return bad("--sample-interval " + fmt(o.stat.sample_interval, "%g") + ": need 0 < interval <= duration - equilibrate (s)");
-  if (o.jobs < 1) return bad("--jobs " + std::to_string(o.jobs) + ": at least 1");
-  const SegregationStage& sg = o.segregation;
-  if (!sg.settings.empty()) {
-    if (sg.seeds < 1) return bad("--segregation-seeds " + std::to_string(sg.seeds) + ": at least 1");
-    if (sg.first_seed < 0) return bad("--segregation-first-seed " + std::to_string(sg.first_seed) + ": at least 0");
-    if (!(sg.duration > 0)) return bad("--segregation-time " + fmt(sg.duration, "%g") + ": must be > 0 (s)");
-  }
-
-  std::vector<Setting> settings;
-  std::vector<double> ref_dt = o.reference_dt;
-  std::sort(ref_dt.begin(), ref_dt.end());
-  for (double dt : ref_dt) settings.push_back({"reference", dt, 0, 0});
-  for (double dt : o.box2d_dt)
-    for (int it : o.box2d_iterations)
-      for (int su : o.box2d_substeps) settings.push_back({"box2d", dt, it, su});
-  // LAMMPS rows: exported decks run by `lmp` (app/studies/lammps_peer.hpp).
-  LammpsPeer peer{o.lammps ? find_lammps() : std::string(), out / "lammps"};
-  std::string lammps_note;
-  if (o.lammps && peer.lmp.empty()) {
-    lammps_note = "LAMMPS not found (no `lmp` on PATH, TRAYSEG_LMP not set): no LAMMPS rows. "
-                  "Install Debian's lammps package (.ci/setup does).";
-    std::cerr << "warning: " << lammps_note << "\n";
-  }
-  if (!peer.lmp.empty())
-    for (double dt : o.lammps_dt) settings.push_back({"lammps", dt, 0, 0});
-  // The segregation settings: each one of the swept settings (its cost is measured there).
-  std::vector<std::size_t> seg_rows;
-  for (const std::string& spec : sg.settings) {
-    Setting want;
-    try {
-      want = parse_setting(spec);
-    } catch (const std::invalid_argument& e) {
-      return bad(e.what());
-    }
-    const std::size_t found = std::size_t(std::find(settings.begin(), settings.end(), want) - settings.begin());
-    if (found == settings.size())
-      return bad("--segregation " + spec + ": not among the swept settings; add its dt to --" + want.backend +
-                 "-dt" + (want.backend == "box2d" ? " (and its iterations and sub-steps to --box2d-iterations, --box2d-substeps)" : ""));
-    if (std::find(seg_rows.begin(), seg_rows.end(), found) != seg_rows.end())
-      return bad("--segregation " + spec + ": given twice");
-    seg_rows.push_back(found);
-  }
-  auto folder = [](const Setting& st) {
-    std::string n = st.label();
-    for (char& c : n)
-      if (c == ' ' || c == '=') c = '_';
-    return n;
-  };
-
+  st.scene_model = st.scene.model();
+  st.guard = guard_limits(st.scene.init_max_overlap);
+  if (const std::string why = check_options(o, st.scene_model); !why.empty()) return bad(why);
+  if (const std::string why = make_settings(st); !why.empty()) return bad(why);
   try {
-    fs::create_directories(out);
-    std::vector<Measurement> ms(settings.size());
-    for (std::size_t i = 0; i < settings.size(); ++i) ms[i].setting = settings[i];
-
-    // 1. Cost: one setting at a time, nothing else running in this process.
-    DiscState init = build_initial_state(scene);
-    DiscState warm;
-    {
-      Model m = scene_model;
-      m.dt = 2.5e-5;  // s: past the first contacts quickly
-      auto b = make_reference_backend(m, init, ReferenceOptions{});
-      b->advance(std::uint64_t(0.2 / m.dt));
-      b->read_state(warm);
-    }
-    if (o.progress) std::fprintf(stderr, "accuracy: cost of %zu settings, %g s each\n", settings.size(), o.cost_seconds);
-    for (auto& m : ms) {
-      if (m.setting.backend != "lammps") {
-        m.cost = measure_cost(m.setting, scene_model, warm, o.cost_seconds);
-      } else {
-        try {
-          m.cost = measure_lammps_cost(peer, m.setting.dt, scene, warm, o.cost_seconds, peer.work / folder(m.setting) / "cost");
-        } catch (const std::exception& e) {  // the row stays, unmeasured and marked unstable
-          m.cost.stable = false;
-          std::fprintf(stderr, "note: %s: cost run failed: %s\n", m.setting.label().c_str(), e.what());
-        }
-      }
-      if (o.progress)
-        std::fprintf(stderr, "  %s: %.3g wall s per simulated s, %.3g particle-steps/s%s\n", m.setting.label().c_str(),
-                     m.cost.wall_per_sim_s, m.cost.particle_steps_per_s, m.cost.stable ? "" : " (UNSTABLE)");
-    }
-
-    // 2. Deterministic and statistical measurements, `jobs` at a time.
-    // Each seed's packed state of the scene, built once for both ensembles.
-    std::map<std::uint64_t, DiscState> packed;
-    auto add_seeds = [&](int first, int count) {
-      for (int k = 0; k < count; ++k) {
-        Scenario s = scene;
-        s.seed = std::uint64_t(first + k);
-        if (!packed.count(s.seed)) packed[s.seed] = build_initial_state(s);
-      }
-    };
-    if (o.statistical) add_seeds(1, o.stat.seeds);
-    if (!seg_rows.empty()) add_seeds(sg.first_seed, sg.seeds);
-    std::vector<std::vector<StatRun>> stat_runs(settings.size(), std::vector<StatRun>(std::size_t(o.stat.seeds)));
-    std::vector<Job> jobs;
-    // Segregation: seed k's packed state and noise, at each chosen setting.
-    std::vector<std::vector<SegregationRun>> seg_runs(seg_rows.size(), std::vector<SegregationRun>(std::size_t(sg.seeds)));
-    for (std::size_t j = 0; j < seg_rows.size(); ++j)
-      for (int k = 0; k < sg.seeds; ++k)
-        jobs.push_back({[&, j, k]() {
-                          Model m = scene_model;
-                          m.seed = std::uint64_t(sg.first_seed + k);
-                          seg_runs[j][std::size_t(k)] =
-                              measure_segregation_run(settings[seg_rows[j]], m, packed.at(m.seed), sg.duration);
-                        },
-                        "segregation seed " + std::to_string(sg.first_seed + k) + " " + settings[seg_rows[j]].label()});
-    if (!seg_rows.empty() && o.progress) {
-      double cpu = 0;
-      for (std::size_t i : seg_rows) cpu += ms[i].cost.wall_per_sim_s * sg.duration * sg.seeds;
-      std::fprintf(stderr, "accuracy: segregation stage, %zu settings x %d seeds x %g s: about %.2g CPU hours\n",
-                   seg_rows.size(), sg.seeds, sg.duration, cpu / 3600);
-    }
-    for (std::size_t i = 0; i < settings.size(); ++i) {
-      const bool lmp = settings[i].backend == "lammps";
-      const fs::path dir = peer.work / folder(settings[i]);
-      jobs.push_back({[&ms, &peer, i, lmp, dir]() {
-                        if (!lmp) {
-                          ms[i].det = measure_deterministic(ms[i].setting);
-                          return;
-                        }
-                        try {  // a failed deck leaves the row's deterministic errors unmeasured
-                          ms[i].det = measure_lammps_deterministic(peer, ms[i].setting.dt, dir / "deterministic");
-                        } catch (const std::exception& e) {
-                          std::fprintf(stderr, "note: %s: deterministic decks failed: %s\n",
-                                       ms[i].setting.label().c_str(), e.what());
-                        }
-                      },
-                      "deterministic " + settings[i].label()});
-      if (!o.statistical) continue;
-      for (int k = 0; k < o.stat.seeds; ++k) {
-        jobs.push_back({[&, i, k, lmp, dir]() {
-                          const std::uint64_t seed = std::uint64_t(k + 1);
-                          if (lmp) {
-                            stat_runs[i][std::size_t(k)] = measure_lammps_stat_run(
-                                peer, settings[i].dt, scene, packed.at(seed), seed, o.stat,
-                                dir / ("seed" + std::to_string(seed)));
-                            return;
-                          }
-                          Model m = scene_model;
-                          m.seed = seed;
-                          stat_runs[i][std::size_t(k)] = measure_stat_run(settings[i], m, packed.at(seed), o.stat);
-                        },
-                        "ensemble seed " + std::to_string(k + 1) + " " + settings[i].label()});
-      }
-    }
-    // Longest first (segregation, then ensemble runs; within each, smallest dt,
-    // then more sub-steps) so the pool ends together.
-    auto rank = [](const Job& j) { return j.what.rfind("segregation", 0) == 0 ? 0 : j.what.rfind("ensemble", 0) == 0 ? 1 : 2; };
-    std::stable_sort(jobs.begin(), jobs.end(), [&](const Job& a, const Job& b) { return rank(a) < rank(b); });
-    if (o.progress) std::fprintf(stderr, "accuracy: %zu measurements on %d workers\n", jobs.size(), o.jobs);
-    run_jobs(jobs, o.jobs, o.progress);
-    for (std::size_t i = 0; i < settings.size(); ++i) {
-      if (!o.statistical) continue;
-      ms[i].stat = ensemble(stat_runs[i]);
-      for (const auto& r : stat_runs[i])
-        if (!r.ok) std::fprintf(stderr, "note: %s: a run failed: %s\n", settings[i].label().c_str(), r.failure.c_str());
-    }
-
-    for (std::size_t j = 0; j < seg_rows.size(); ++j) {
-      ms[seg_rows[j]].seg = segregation_ensemble(seg_runs[j]);
-      for (const auto& r : seg_runs[j])
-        if (!r.ok) std::fprintf(stderr, "note: %s: a segregation run failed: %s\n", settings[seg_rows[j]].label().c_str(), r.failure.c_str());
-    }
-
-    // 3. Rows, Pareto fronts, files.
-    std::vector<AccuracyRow> rows;
-    const Measurement* seg_base = seg_rows.empty() ? nullptr : &ms[seg_rows.front()];
-    for (const auto& m : ms) rows.push_back(make_row(m, ms.front(), seg_base));
-    mark_pareto(rows);
-    write_measurements(out / "measurements.csv", ms);
-    write_csv(out / "speed_vs_error.csv", rows);
-    if (!seg_rows.empty()) write_segregation_runs(out / "segregation.csv", settings, seg_rows, seg_runs, sg.first_seed);
-    std::vector<Measurement> ref_ladder;
-    std::vector<AccuracyRow> ref_rows;
-    for (std::size_t i = 0; i < ms.size(); ++i)
-      if (ms[i].setting.backend == "reference") { ref_ladder.push_back(ms[i]); ref_rows.push_back(rows[i]); }
-    const auto tol = default_tolerances();
-    write_pareto_dat(out / "speed_vs_error_pareto.dat", rows);
-    const PlotResult plot = gnuplot_figure(out, "speed_vs_error", plot_script(rows));
-    if (!plot.ok) std::cerr << "warning: speed_vs_error.png not drawn: " << plot.message << "\n";
-    const double wall = std::chrono::duration<double>(clock::now() - t_start).count();
-    const std::string md = markdown(rows, tol, o, convergence_section(ref_ladder, ref_rows),
-                                    segregation_section(ms, rows, seg_rows, o), wall, lammps_note);
-    std::ofstream(out / "speed_vs_error.md") << md;
-    std::cout << md;
-    std::cerr << "wrote " << out.string() << "/speed_vs_error.{csv,md,png,gp}, measurements.csv"
-              << (seg_rows.empty() ? "" : ", segregation.csv") << " in " << fmt(wall, "%.0f")
-              << " s\n";
+    fs::create_directories(st.out);
+    st.ms.resize(st.settings.size());
+    for (std::size_t i = 0; i < st.settings.size(); ++i) st.ms[i].setting = st.settings[i];
+    measure_costs(st);
+    measure_the_rest(st);
+    write_report(st, t_start);
   } catch (const ScenarioError& e) {
     return bad(e.what());
   } catch (const std::exception& e) {

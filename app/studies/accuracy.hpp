@@ -25,9 +25,10 @@
 // instead: 100 s runs at the converged reference's dt would cost hours each.
 #pragma once
 
+#include "app/driver/backend_factory.hpp"
+#include "app/driver/guard.hpp"
 #include "physics/analysis/analysis.hpp"
 #include "physics/backend.hpp"
-#include "physics/box2d/box2d_backend.hpp"
 
 #include <array>
 #include <filesystem>
@@ -54,9 +55,16 @@ struct Setting {
   }
 };
 
-// A backend for a setting, from a model whose dt is replaced by setting.dt.
-// Throws std::invalid_argument for a backend this function cannot make.
-std::unique_ptr<Backend> make_setting_backend(const Setting& s, Model m, const DiscState& init);
+// The backend of a setting, for make_backend (app/driver/backend_factory.hpp)
+// with a model whose dt is setting.dt: one thread, the backends' default
+// options but for Box2D's velocity iterations and sub-steps. Throws
+// std::invalid_argument for a setting that runs out of process (LAMMPS).
+BackendSpec backend_spec(const Setting& s);
+
+// Every measurement advances its backend through a Simulation
+// (app/driver/simulation.hpp) with the guard of `trayseg run`: a run the
+// guard stops is a measured result, unmeasured (NaN) with the driver's
+// message (Outcome::message, the text `trayseg run` prints) as its failure.
 
 // ---- deterministic observables ------------------------------------------
 
@@ -79,8 +87,9 @@ struct Collision {
   double tc = kNaN;  // contact time from the overlap zero crossings, interpolated (s); 0 if the
                      // velocities reverse without any overlap (impulse solvers); NaN if no separation
 };
-// Drag, drive and noise off; surfaces 0.01 cm apart at the start.
-Collision measure_collision(const Setting& s, const CollisionCase& c);
+// Drag, drive and noise off; surfaces 0.01 cm apart at the start. A run the
+// guard stops leaves both NaN and its message in *failure (if given).
+Collision measure_collision(const Setting& s, const CollisionCase& c, std::string* failure = nullptr);
 
 struct FreeDisc {
   double v_amp = kNaN, v_lag = kNaN;  // velocity amplitude (cm/s), lag behind v_tray (rad)
@@ -88,8 +97,8 @@ struct FreeDisc {
 };
 // One disc of `species` on the driven tray (no noise), started on its steady
 // trajectory (eq. 5), fitted over `periods` drive periods with samples every
-// step up to 400 per period.
-FreeDisc measure_free_disc(const Setting& s, int species, int periods = 4);
+// step up to 400 per period. A run the guard stops: all NaN, *failure as above.
+FreeDisc measure_free_disc(const Setting& s, int species, int periods = 4, std::string* failure = nullptr);
 
 // A disc of `species` (D fixed: 1 or 0.7 cm) at 10 cm/s hitting two touching
 // discs of the same species in a line along x; returns the three final x
@@ -99,7 +108,8 @@ struct ChainCase {
   std::string name() const;  // "chain-big"
 };
 std::vector<ChainCase> chain_cases();  // big and small
-std::array<double, 3> measure_chain(const Setting& s, const ChainCase& c);
+// A run the guard stops: all NaN, *failure as above.
+std::array<double, 3> measure_chain(const Setting& s, const ChainCase& c, std::string* failure = nullptr);
 
 // Least-squares fit of y = a sin(w t) + b cos(w t) + c: amplitude sqrt(a^2 +
 // b^2) and lag phi with y - c = A sin(w t - phi).
@@ -112,6 +122,7 @@ struct Deterministic {
   std::array<FreeDisc, kSpeciesCount> free{};   // [0] big, [1] small
   std::vector<Collision> collisions;            // in collision_cases() order
   std::vector<std::array<double, 3>> chains;    // in chain_cases() order
+  std::vector<std::string> failures;            // "<case>: <the driver's message>" of each case the guard stopped
 };
 Deterministic measure_deterministic(const Setting& s);
 
@@ -129,11 +140,12 @@ struct StatRun {
   std::array<double, kSpeciesCount> kT{};  // species_kinetics().kT averaged over samples (erg)
   double pressure = kNaN;     // (wall_force_bottom + wall_force_top) / (2 Lx), time-averaged (dyn/cm)
   PairCorrelation gr;         // big-disc g(r) summed over samples
-  bool ok = true;             // state stayed finite and inside the tray (guard.hpp check_state)
-  std::string failure;        // why not
+  bool ok = true;             // the run completed: the guard did not stop it
+  std::string failure;        // why not: the driver's message (as `trayseg run` prints it)
 };
-StatRun measure_stat_run(const Setting& s, const Model& scene, const DiscState& init,
-                         const StatOptions& o);
+// `guard`: the scene's limits (guard_limits(init.max_overlap), as `trayseg run`'s).
+StatRun measure_stat_run(const Setting& s, const Model& scene, const DiscState& init, const StatOptions& o,
+                         const GuardLimits& guard = guard_limits(0.0));
 
 // Ensemble mean and standard error over the runs (only runs that are ok).
 struct Statistical {
@@ -164,11 +176,12 @@ struct SegregationRun {
   double order = kNaN;  // (1)
   int m_star = 0;       // stripe pairs along x (1)
   double wall_s = kNaN;  // wall time of the run (s)
-  bool ok = true;       // state stayed finite and inside the tray
-  std::string failure;  // why not
+  bool ok = true;       // the run completed: the guard did not stop it
+  std::string failure;  // why not: the driver's message
 };
 // `init` is the seed's packed state and scene.seed keys the noise.
-SegregationRun measure_segregation_run(const Setting& s, const Model& scene, const DiscState& init, double duration);
+SegregationRun measure_segregation_run(const Setting& s, const Model& scene, const DiscState& init, double duration,
+                                       const GuardLimits& guard = guard_limits(0.0));
 
 struct SegregationEnsemble {
   int runs = 0, failed = 0;                  // ok runs, runs that were not ok
@@ -183,11 +196,14 @@ SegregationEnsemble segregation_ensemble(const std::vector<SegregationRun>& runs
 struct Cost {
   double particle_steps_per_s = kNaN;  // moving discs x steps / wall s (1/s)
   double wall_per_sim_s = kNaN;        // wall seconds per simulated second (1)
-  bool stable = true;                  // the timed run stayed finite and inside
+  bool stable = true;                  // the timed run completed: the guard did not stop it
+  std::string failure;                 // why not: the driver's message
 };
 // Times `setting` from `warm` (a state past its first contacts) for about
-// `seconds` of wall time, one thread.
-Cost measure_cost(const Setting& s, const Model& scene, const DiscState& warm, double seconds);
+// `seconds` of wall time, one thread; a run the guard stops is timed up to
+// where it stopped.
+Cost measure_cost(const Setting& s, const Model& scene, const DiscState& warm, double seconds,
+                  const GuardLimits& guard = guard_limits(0.0));
 
 // ---- errors, rows, Pareto front ----------------------------------------------
 

@@ -3,6 +3,8 @@
 #include "app/studies/accuracy_internal.hpp"
 
 #include "app/driver/backend_factory.hpp"
+#include "app/driver/simulation.hpp"
+#include "app/studies/study_sampler.hpp"
 #include "physics/analysis/observables.hpp"
 #include "physics/model/constants.hpp"
 
@@ -40,17 +42,32 @@ std::string Setting::label() const {
   return s;
 }
 
-std::unique_ptr<Backend> make_setting_backend(const Setting& s, Model m, const DiscState& init) {
-  m.dt = s.dt;
-  if (s.backend == "reference") return make_reference_backend(m, init, ReferenceOptions{});
-  if (s.backend == "box2d") {
-    Box2DOptions b;  // the other settings keep the backend's defaults (box2d_backend.hpp)
-    if (s.velocity_iterations > 0) b.velocity_iterations = s.velocity_iterations;
-    if (s.substeps > 0) b.substeps = s.substeps;
-    return make_box2d_backend(m, init, b);
-  }
-  throw std::invalid_argument("accuracy: no in-process backend '" + s.backend + "' (LAMMPS rows run as decks: lammps_peer.hpp)");
+BackendSpec backend_spec(const Setting& s) {
+  if (s.backend != "reference" && s.backend != "box2d")
+    throw std::invalid_argument("accuracy: no in-process backend '" + s.backend +
+                                "' (LAMMPS rows run as decks: lammps_peer.hpp)");
+  BackendSpec b;  // one thread; the other options keep the backends' defaults
+  b.name = s.backend;
+  if (s.velocity_iterations > 0) b.box2d.velocity_iterations = s.velocity_iterations;
+  if (s.substeps > 0) b.box2d.substeps = s.substeps;
+  return b;
 }
+
+namespace {
+
+// The Simulation of an isolated case: the setting's backend on `m` (whose dt
+// becomes the setting's) from `init`, with the guard of `trayseg run`.
+Simulation case_simulation(const Setting& s, Model m, const DiscState& init) {
+  m.dt = s.dt;
+  return Simulation(make_backend(backend_spec(s), m, init), study_options(guard_limits(0.0)));
+}
+
+// A case the guard stopped: its message for the caller, if it asked.
+void stopped(const Outcome& r, std::string* failure) {
+  if (failure) *failure = r.message;
+}
+
+}  // namespace
 
 // ---- deterministic ----------------------------------------------------------
 
@@ -66,7 +83,7 @@ std::vector<CollisionCase> collision_cases() {
   return c;
 }
 
-Collision measure_collision(const Setting& s, const CollisionCase& c) {
+Collision measure_collision(const Setting& s, const CollisionCase& c, std::string* failure) {
   const Model m = isolated_model(s.dt);
   const double gap = 0.01;  // cm between the surfaces at the start
   const double Da = case_diameter(c.a), Db = c.b < 0 ? 0 : case_diameter(c.b);
@@ -78,20 +95,20 @@ Collision measure_collision(const Setting& s, const CollisionCase& c) {
     push_case_disc(d, c.a, 20.0 - Da / 2 - gap / 2, 10.0, c.speed * Mb / (Ma + Mb), 0.0);
     push_case_disc(d, c.b, 20.0 + Db / 2 + gap / 2, 10.0, -c.speed * Ma / (Ma + Mb), 0.0);
   }
-  auto b = make_setting_backend(s, m, d);
-  DiscState st;
-  auto overlap = [&]() {
-    b->read_state(st);
-    return c.b < 0 ? Da / 2 - st.y[0] : (Da + Db) / 2 - std::fabs(st.x[1] - st.x[0]);
-  };
+  Simulation sim = case_simulation(s, m, d);
+  const DiscState& st = sim.state();  // at the last step run, which the guard checked
+  auto overlap = [&]() { return c.b < 0 ? Da / 2 - st.y[0] : (Da + Db) / 2 - std::fabs(st.x[1] - st.x[0]); };
   const double tc_law = (c.b < 0 ? m.wall(c.a) : m.pair(c.a, c.b)).contact_time;
-  const std::uint64_t max_steps = std::uint64_t((gap / c.speed + 20 * tc_law) / s.dt) + 100;
+  const std::uint64_t max_steps = sim.steps(gap / c.speed + 20 * tc_law) + 100;
   double prev = overlap(), t_in = -1, t_out = -1;
   bool touched = false;
-  std::uint64_t k = 0;
-  for (; k < max_steps; ++k) {
-    b->advance(1);
-    const double now = overlap(), t = b->time();
+  Collision r;
+  for (std::uint64_t k = 0; k < max_steps; ++k) {
+    if (const Outcome o = sim.run_until(sim.step() + 1); !o.ok()) {
+      stopped(o, failure);
+      return r;
+    }
+    const double now = overlap(), t = sim.time();
     if (prev <= 0 && now > 0) { t_in = t - s.dt * now / (now - prev); touched = true; }
     if (prev > 0 && now <= 0 && touched) { t_out = t - s.dt * now / (now - prev); break; }
     // An impulse solver (Box2D) may reverse the velocities without the
@@ -100,10 +117,11 @@ Collision measure_collision(const Setting& s, const CollisionCase& c) {
     if (!touched && separating > 0) { t_in = t_out = t; break; }
     prev = now;
   }
-  Collision r;
   if (t_out < 0) return r;  // never separated within 20 contact times
-  b->advance(5);
-  b->read_state(st);
+  if (const Outcome o = sim.run_until(sim.step() + 5); !o.ok()) {
+    stopped(o, failure);
+    return r;
+  }
   r.e = c.b < 0 ? st.vy[0] / c.speed : (st.vx[1] - st.vx[0]) / c.speed;
   r.tc = t_out - t_in;
   return r;
@@ -123,7 +141,7 @@ Sinusoid fit_sinusoid(const std::vector<double>& t, const std::vector<double>& y
   return {std::hypot(p(0), p(1)), std::atan2(-p(1), p(0))};
 }
 
-FreeDisc measure_free_disc(const Setting& s, int species, int periods) {
+FreeDisc measure_free_disc(const Setting& s, int species, int periods, std::string* failure) {
   Model m;  // the paper's drive (A = 1.2 cm, nu = 12 Hz), no noise
   m.drive = kPaperDrive;
   m.Gamma = 0.0;
@@ -134,22 +152,26 @@ FreeDisc measure_free_disc(const Setting& s, int species, int periods) {
   // Steady trajectory (eq. 5): v = U sin(wt - lag), x = x0 - U/w cos(wt - lag).
   DiscState d;
   push_case_disc(d, species, 20.0 - u.velocity_amplitude / w * std::cos(-u.lag), 10.0, u.velocity(0.0), 0.0);
-  auto b = make_setting_backend(s, m, d);
+  Simulation sim = case_simulation(s, m, d);
   const double period = 1.0 / m.drive.frequency;
-  const std::uint64_t total = std::uint64_t(std::llround(periods * period / s.dt));
+  const std::uint64_t total = sim.steps(periods * period);
   const std::uint64_t every = std::max<std::uint64_t>(1, total / (400 * std::uint64_t(periods)));
+  const std::uint64_t last = (total + every - 1) / every * every;  // the first multiple of every at or past total
   std::vector<double> t, vx, x;
-  DiscState st;
   double unwrap = 0, prev = 0;
-  for (std::uint64_t n = 0; n < total; n += every) {
-    b->advance(every);
-    b->read_state(st);
+  GridSampler samples(every, every, last, /*diagnostics=*/false, [&](const Frame& f) {
+    const DiscState& st = *f.state;
     if (!t.empty() && st.x[0] - prev > m.Lx / 2) unwrap -= m.Lx;
     if (!t.empty() && st.x[0] - prev < -m.Lx / 2) unwrap += m.Lx;
     prev = st.x[0];
-    t.push_back(b->time());
+    t.push_back(f.time);
     vx.push_back(st.vx[0]);
     x.push_back(st.x[0] + unwrap);
+  });
+  sim.attach(samples);
+  if (const Outcome o = sim.run_until(last); !o.ok()) {
+    stopped(o, failure);
+    return FreeDisc{};
   }
   const Sinusoid fv = fit_sinusoid(t, vx, w), fx = fit_sinusoid(t, x, w);
   return {fv.amplitude, fv.lag, fx.amplitude, fx.lag};
@@ -158,27 +180,43 @@ FreeDisc measure_free_disc(const Setting& s, int species, int periods) {
 std::string ChainCase::name() const { return std::string("chain-") + species_name(species); }
 std::vector<ChainCase> chain_cases() { return {{0}, {1}}; }
 
-std::array<double, 3> measure_chain(const Setting& s, const ChainCase& c) {
+std::array<double, 3> measure_chain(const Setting& s, const ChainCase& c, std::string* failure) {
   const Model m = isolated_model(s.dt);
   const double D = case_diameter(c.species), v = 10.0, gap = 0.01;  // cm, cm/s, cm
   DiscState d;
   push_case_disc(d, c.species, 20.0 - D - gap, 10.0, v, 0.0);  // striker
   push_case_disc(d, c.species, 20.0, 10.0, 0.0, 0.0);          // two touching discs
   push_case_disc(d, c.species, 20.0 + D, 10.0, 0.0, 0.0);
-  auto b = make_setting_backend(s, m, d);
+  Simulation sim = case_simulation(s, m, d);
   // Approach, then 20 pair contact times: the chain has separated long before.
   const double t_end = gap / v + 20 * m.pair(c.species, c.species).contact_time;
-  b->advance(std::uint64_t(std::ceil(t_end / s.dt)));
-  DiscState st;
-  b->read_state(st);
+  if (const Outcome o = sim.run_for(t_end); !o.ok()) {
+    stopped(o, failure);
+    return {kNaN, kNaN, kNaN};
+  }
+  const DiscState& st = sim.state();
   return {st.vx[0] / v, st.vx[1] / v, st.vx[2] / v};
 }
 
 Deterministic measure_deterministic(const Setting& s) {
   Deterministic r;
-  for (int sp = 0; sp < kSpeciesCount; ++sp) r.free[std::size_t(sp)] = measure_free_disc(s, sp);
-  for (const auto& c : collision_cases()) r.collisions.push_back(measure_collision(s, c));
-  for (const auto& c : chain_cases()) r.chains.push_back(measure_chain(s, c));
+  std::string why;
+  auto note = [&](const std::string& name) {
+    if (!why.empty()) r.failures.push_back(name + ": " + why);
+    why.clear();
+  };
+  for (int sp = 0; sp < kSpeciesCount; ++sp) {
+    r.free[std::size_t(sp)] = measure_free_disc(s, sp, 4, &why);
+    note(std::string("free-") + species_name(sp));
+  }
+  for (const auto& c : collision_cases()) {
+    r.collisions.push_back(measure_collision(s, c, &why));
+    note(c.name());
+  }
+  for (const auto& c : chain_cases()) {
+    r.chains.push_back(measure_chain(s, c, &why));
+    note(c.name());
+  }
   return r;
 }
 

@@ -3,6 +3,8 @@
 
 #include "app/driver/backend_factory.hpp"
 #include "app/driver/guard.hpp"
+#include "app/driver/simulation.hpp"
+#include "app/studies/study_sampler.hpp"
 
 #include <chrono>
 
@@ -10,35 +12,39 @@ namespace trayseg::accuracy {
 
 using namespace detail;
 
-// ---- cost -------------------------------------------------------------------
-
-Cost measure_cost(const Setting& s, const Model& scene, const DiscState& warm, double seconds) {
+Cost measure_cost(const Setting& s, const Model& scene, const DiscState& warm, double seconds,
+                  const GuardLimits& guard) {
   using clock = std::chrono::steady_clock;
   Model m = scene;
   m.dt = s.dt;
-  auto b = make_setting_backend(s, m, warm);
+  Simulation sim(make_backend(backend_spec(s), m, warm), study_options(guard));
   std::size_t moving = 0;
   for (auto f : warm.fixed) moving += f ? 0 : 1;
+  // Runs k more steps; `steps` and `w` (s) are what it ran and took.
+  std::uint64_t steps = 0;
+  double w = 0;
+  auto timed = [&](std::uint64_t k) {
+    const std::uint64_t from = sim.step();
+    const auto t0 = clock::now();
+    const Outcome r = sim.run_until(from + k);
+    w = std::chrono::duration<double>(clock::now() - t0).count();
+    steps = sim.step() - from;
+    return r;
+  };
   // Calibrate: double the step count until a run takes 5% of the budget.
   std::uint64_t k = 8;
-  double w = 0;
+  Outcome r;
   for (;;) {
-    const auto t0 = clock::now();
-    b->advance(k);
-    w = std::chrono::duration<double>(clock::now() - t0).count();
-    if (w > 0.05 * seconds || k > (1ull << 30)) break;
+    r = timed(k);
+    if (!r.ok() || w > 0.05 * seconds || k > (1ull << 30)) break;
     k *= 2;
   }
-  const std::uint64_t steps = std::max<std::uint64_t>(k, std::uint64_t(double(k) * seconds / std::max(w, 1e-9)));
-  const auto t0 = clock::now();
-  b->advance(steps);
-  w = std::chrono::duration<double>(clock::now() - t0).count();
+  if (r.ok()) r = timed(std::max<std::uint64_t>(k, std::uint64_t(double(k) * seconds / std::max(w, 1e-9))));
   Cost c;
   c.particle_steps_per_s = double(steps) * double(moving) / w;
   c.wall_per_sim_s = w / (double(steps) * s.dt);
-  DiscState st;
-  b->read_state(st);
-  c.stable = !check_state(st, m, b->name(), guard_limits(0.0)).has_value();
+  c.stable = r.ok();
+  if (!r.ok()) c.failure = r.message;
   return c;
 }
 

@@ -5,6 +5,8 @@
 
 #include "app/driver/backend_factory.hpp"
 #include "app/driver/guard.hpp"
+#include "app/driver/simulation.hpp"
+#include "app/studies/study_sampler.hpp"
 #include "physics/analysis/moments.hpp"
 #include "physics/analysis/observables.hpp"
 
@@ -18,43 +20,35 @@ using namespace detail;
 
 // ---- statistical ------------------------------------------------------------
 
-StatRun measure_stat_run(const Setting& s, const Model& scene, const DiscState& init,
-                         const StatOptions& o) {
+StatRun measure_stat_run(const Setting& s, const Model& scene, const DiscState& init, const StatOptions& o,
+                         const GuardLimits& guard) {
   Model m = scene;
   m.dt = s.dt;
   StatRun r;
-  auto b = make_setting_backend(s, m, init);
-  const auto steps = [&](double t) { return std::max<std::uint64_t>(1, std::uint64_t(std::llround(t / s.dt))); };
-  const GuardLimits limits = guard_limits(0.0);
-  DiscState st;
-  auto healthy = [&]() {
-    b->read_state(st);
-    if (auto trip = check_state(st, m, b->name(), limits)) {
-      r.ok = false;
-      r.failure = describe(*trip, st, b->step_count(), b->time(), b->name());
-    }
-    return r.ok;
+  Simulation sim(make_backend(backend_spec(s), m, init), study_options(guard));
+  const auto steps = [&](double t) { return std::max<std::uint64_t>(1, sim.steps(t)); };
+  const std::uint64_t eq = steps(o.equilibrate), end = steps(o.duration), every = steps(o.sample_interval);
+  // Samples every `every` steps after the equilibration, the last at or before `end`.
+  const std::uint64_t last = end >= eq ? eq + (end - eq) / every * every : eq;
+  auto failed = [&](const std::string& why) {
+    r.ok = false;
+    r.failure = why;
+    return r;
   };
-  b->advance(steps(o.equilibrate));
-  if (!healthy()) return r;
-  b->take_diagnostics();
-  const std::uint64_t end = steps(o.duration), every = steps(o.sample_interval);
+  if (const Outcome out = sim.run_until(eq); !out.ok()) return failed(out.message);
+  (void)sim.take_diagnostics();  // the wall forces are averaged from here
   int samples = 0;
   std::array<double, kSpeciesCount> kT{};
-  while (b->step_count() + every <= end) {
-    b->advance(every);
-    if (!healthy()) return r;
-    const auto k = species_kinetics(st, m);
+  GridSampler sampler(eq + every, every, last, /*diagnostics=*/false, [&](const Frame& f) {
+    const auto k = species_kinetics(*f.state, m);
     for (int sp = 0; sp < kSpeciesCount; ++sp) kT[std::size_t(sp)] += k[std::size_t(sp)].kT;
-    r.gr.add(big_pair_correlation(st, m.Lx, m.Ly));
+    r.gr.add(big_pair_correlation(*f.state, m.Lx, m.Ly));
     ++samples;
-  }
-  const Diagnostics dg = b->take_diagnostics();
-  if (samples == 0) {
-    r.ok = false;
-    r.failure = "no sample between equilibrate and duration";
-    return r;
-  }
+  });
+  sim.attach(sampler);
+  if (const Outcome out = sim.run_until(last); !out.ok()) return failed(out.message);
+  const Diagnostics dg = sim.take_diagnostics();
+  if (samples == 0) return failed("no sample between equilibrate and duration");
   for (int sp = 0; sp < kSpeciesCount; ++sp) r.kT[std::size_t(sp)] = kT[std::size_t(sp)] / samples;
   r.pressure = (dg.wall_force_bottom + dg.wall_force_top) / (2 * m.Lx);
   return r;
@@ -134,25 +128,20 @@ Setting parse_setting(const std::string& spec) {
   return s;
 }
 
-SegregationRun measure_segregation_run(const Setting& s, const Model& scene, const DiscState& init, double duration) {
+SegregationRun measure_segregation_run(const Setting& s, const Model& scene, const DiscState& init, double duration,
+                                       const GuardLimits& guard) {
   Model m = scene;
   m.dt = s.dt;
   SegregationRun r;
   const auto t0 = std::chrono::steady_clock::now();
-  auto b = make_setting_backend(s, m, init);
-  const std::uint64_t end = std::max<std::uint64_t>(1, std::uint64_t(std::llround(duration / s.dt)));
-  const std::uint64_t chunk = std::max<std::uint64_t>(1, std::uint64_t(std::llround(1.0 / s.dt)));  // 1 s of tray time
-  const GuardLimits limits = guard_limits(0.0);
-  DiscState st;
-  while (b->step_count() < end) {  // checked every simulated second: a blow-up stops the run early
-    b->advance(std::min(chunk, end - b->step_count()));
-    b->read_state(st);
-    if (auto trip = check_state(st, m, b->name(), limits)) {
-      r.ok = false;
-      r.failure = describe(*trip, st, b->step_count(), b->time(), b->name());
-      return r;
-    }
+  Simulation sim(make_backend(backend_spec(s), m, init), study_options(guard));
+  const Outcome out = sim.run_until(std::max<std::uint64_t>(1, sim.steps(duration)));
+  if (!out.ok()) {  // the guard stopped it early
+    r.ok = false;
+    r.failure = out.message;
+    return r;
   }
+  const DiscState& st = sim.state();
   r.order = segregation_order(st, m.Lx, m.Ly).order;
   r.m_star = stripe_pattern(big_structure_factor(st, m.Lx, m.Ly), m.Lx).m_star;
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
