@@ -1,13 +1,12 @@
 #include "app/studies/export_lammps.hpp"
 
-#include "physics/model/contact_law.hpp"
-#include "app/setup/initial_state.hpp"
-#include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"
-#include "app/driver/run_observers.hpp"
+#include "app/driver/simulation.hpp"
 #include "app/io/output_folder.hpp"
-#include "app/io/summary.hpp"
 #include "app/setup/initial_state.hpp"
+#include "app/util/format.hpp"
+#include "physics/model/constants.hpp"
+#include "physics/model/contact_law.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -42,8 +41,6 @@ std::string num(double v) {
 }
 
 std::string num(std::uint64_t v) { return std::to_string(v); }
-
-const char* kSpeciesName[kSpeciesCount] = {"big", "small"};
 
 // LAMMPS seeds (RanMars wants 1 .. 900000000; fix langevin adds the MPI rank)
 // from run.seed: splitmix64, so that nearby seeds give unrelated streams.
@@ -194,6 +191,290 @@ bool names_key(const std::string& keys, const std::string& key) {
   return false;
 }
 
+// "species.big", "species.small": the scenario table of a species.
+std::string species_key(int a) { return std::string("species.") + species_name(a); }
+
+// data.trayseg: ids in disc order, type = species + 1.
+std::string data_file(const Scenario& s, const Model& m, const DiscState& init) {
+  std::ostringstream d;
+  d << "trayseg export-lammps: initial state of " << s.source
+    << " (init.kind = " << s.init_kind << "), cgs units; read by in.trayseg\n\n"
+    << init.size() << " atoms\n2 atom types\n\n"
+    << "0 " << num(s.Lx) << " xlo xhi\n0 " << num(s.Ly) << " ylo yhi\n-0.5 0.5 zlo zhi\n\n"
+    << "Atoms # sphere\n\n";
+  // Columns: id type diameter density x y z. LAMMPS 29Sep2021 makes the mass
+  // density * 4/3 pi r^3 even in 2d (newer versions may use the disc area);
+  // the density written here gives M with the sphere rule, and in.trayseg
+  // sets every mass explicitly anyway, so all small discs weigh M_s
+  // whatever their diameter.
+  char buf[256];
+  for (std::size_t i = 0; i < init.size(); ++i) {
+    const int sp = init.species[i];
+    const double r = 0.5 * init.diameter[i];
+    const double density = m.species[sp].mass / (4.0 / 3.0 * kPi * r * r * r);
+    std::snprintf(buf, sizeof buf, "%zu %d %.17g %.17g %.17g %.17g 0\n", i + 1, sp + 1,
+                  init.diameter[i], density, init.x[i], init.y[i]);
+    d << buf;
+  }
+  d << "\nVelocities\n\n";
+  for (std::size_t i = 0; i < init.size(); ++i) {
+    std::snprintf(buf, sizeof buf, "%zu %.17g %.17g 0 0 0 0\n", i + 1, init.vx[i], init.vy[i]);
+    d << buf;
+  }
+  return d.str();
+}
+
+// The script's set-up: units, box, discs, masses, time step, neighbour list.
+void add_setup(Script& sc, const Scenario& s, const Model& m) {
+  sc.add("units cgs", "", "cm, g, s; forces in dyn, energies in erg");
+  sc.add("dimension 2", "", "a monolayer");
+  sc.add("atom_style sphere", "", "per-disc radius and mass");
+  sc.add("boundary p f p", "tray.Lx, tray.Ly", "periodic along the drive (x), walls in y");
+  sc.add("comm_modify vel yes", "", "pair granular needs the velocities of ghost discs");
+  sc.add("newton on");
+  sc.add(std::string("read_data ") + kLammpsData, "init.*, species.*.diameter, species.*.diameter_sd, "
+         "species.*.area_fraction, species.*.count, tray.Lx, tray.Ly, run.seed",
+         "the initial state of trayseg's build_initial_state");
+  sc.add("group big type 1", "", "species 0");
+  sc.add("group small type 2", "", "species 1");
+  for (int a = 0; a < kSpeciesCount; ++a)
+    sc.add("set type " + std::to_string(a + 1) + " mass " + num(m.species[a].mass), species_key(a) + ".mass",
+           "M (g), the same for every disc of the species");
+  sc.add("timestep " + num(s.dt), "run.dt", "s (velocity Verlet)");
+  sc.add("neighbor " + num(s.skin) + " bin", "reference.skin", "neighbour-list skin (cm)");
+  sc.add("neigh_modify delay 0 every 1 check yes", "", "rebuilt when a disc has moved half the skin");
+  sc.blank();
+}
+
+// Contacts between discs and with the walls, and the integrator.
+void add_contacts(Script& sc, const Scenario& s, const Model& m) {
+  sc.comment("Contacts, eq. (1): f_n = k_n d - gamma_n m_eff v_n, m_eff = M_i M_j / (M_i + M_j),");
+  sc.comment("gamma_n = 2 L w / pi, L = -ln e, w = sqrt(k_n / m_eff) / sqrt(1 + L^2 / pi^2), per pair");
+  sc.comment("(physics/model/contact_law.hpp). hooke = linear spring; damping mass_velocity multiplies the");
+  sc.comment("coefficient by m_eff; tangential force off (mu = 0); no rotation is integrated.");
+  sc.add("pair_style granular");
+  for (int a = 0; a < kSpeciesCount; ++a)
+    for (int b = a; b < kSpeciesCount; ++b) {
+      const double meff = effective_mass(m.species[a].mass, m.species[b].mass);
+      const PairCoefficients c = m.pair(a, b);
+      sc.add("pair_coeff " + std::to_string(a + 1) + " " + std::to_string(b + 1) + " hooke " +
+                 num(c.kn) + " " + num(c.gamma_meff / meff) +
+                 " tangential linear_nohistory 0 0 damping mass_velocity",
+             "contact.kn, contact.restitution, " + species_key(a) + ".mass" +
+                 (a == b ? std::string() : ", " + species_key(b) + ".mass"),
+             std::string(species_name(a)) + "-" + species_name(b) + ": gamma_n (1/s) for m_eff = " +
+                 num(meff) + " g, t_c = " + num(c.contact_time) + " s");
+    }
+  sc.blank();
+  sc.comment("Walls y = 0 and y = Ly: the same law with the wall as an infinite mass (m_eff = M_i),");
+  sc.comment("frictionless; one fix per species (its gamma_n) and wall (its force, for the pressure).");
+  for (int a = 0; a < kSpeciesCount; ++a) {
+    const PairCoefficients c = m.wall(a);
+    const std::string law = " wall/gran granular hooke " + num(c.kn) + " " +
+                            num(c.gamma_meff / m.species[a].mass) +
+                            " tangential linear_nohistory 0 0 damping mass_velocity yplane ";
+    const std::string keys = "contact.kn, contact.restitution, " + species_key(a) + ".mass";
+    sc.add("fix wall_" + std::string(species_name(a)) + "_lo " + species_name(a) + law + "0 NULL contacts",
+           keys, "y = 0");
+    sc.add("fix wall_" + std::string(species_name(a)) + "_hi " + species_name(a) + law + "NULL " +
+               num(s.Ly) + " contacts",
+           keys + ", tray.Ly", "y = Ly (cm)");
+  }
+  sc.blank();
+  sc.add("fix integrate all nve", "", "velocity Verlet of positions and velocities");
+  sc.blank();
+}
+
+// Drag and noise (fix langevin, or fix viscous without noise) and the tray's drive.
+void add_bath_and_drive(Script& sc, const Scenario& s, const Model& m, const LammpsDeck& deck) {
+  const bool noise = s.Gamma > 0;
+  const bool drive = s.amplitude > 0 && s.frequency > 0;
+  sc.comment("Tray drag and noise, eqs. (2)-(3): M dv/dt = -mu (v - v_tray) + xi, <xi xi> = 2 Gamma delta.");
+  if (noise) {
+    sc.comment("fix langevin: drag -(M/damp) v and a uniform random force of variance 24 k_B T (M/damp) / dt / 12");
+    sc.comment("= 2 Gamma / dt per component with damp = M/mu and k_B T = Gamma/mu; a stream per species,");
+    sc.comment("seeded from run.seed (+ the MPI rank): the same statistics as trayseg, not the same bits.");
+    for (int a = 0; a < kSpeciesCount; ++a) {
+      const double kT = s.Gamma / m.species[a].drag;
+      const double T = kT / kLammpsBoltzmannCgs;
+      sc.add("fix bath_" + std::string(species_name(a)) + " " + species_name(a) + " langevin " + num(T) +
+                 " " + num(T) + " " + num(m.species[a].mass / m.species[a].drag) + " " +
+                 std::to_string(a == 0 ? deck.seed_big : deck.seed_small),
+             "noise.Gamma, " + species_key(a) + ".mass, " + species_key(a) + ".drag, run.seed",
+             "T = (Gamma/mu) / k_B (K) with kT = " + num(kT) + " erg, k_B = " +
+                 num(kLammpsBoltzmannCgs) + " erg/K; damp = M/mu (s)");
+    }
+  } else {
+    sc.comment("noise.Gamma = 0: drag alone, fix viscous (no random numbers are drawn).");
+    for (int a = 0; a < kSpeciesCount; ++a)
+      sc.add("fix bath_" + std::string(species_name(a)) + " " + species_name(a) + " viscous " +
+                 num(m.species[a].drag),
+             "noise.Gamma, " + species_key(a) + ".drag", "force -mu v, mu (g/s)");
+  }
+  if (drive) {
+    const double w = m.drive.omega(), V = m.drive.amplitude * w;
+    sc.add("variable tray_velocity equal " + num(V) + "*sin(" + num(w) + "*time)",
+           "tray.amplitude, tray.frequency", "v_tray = A w sin(w t), w = 2 pi nu (cm/s)");
+    for (int a = 0; a < kSpeciesCount; ++a) {
+      sc.add("variable drive_" + std::string(species_name(a)) + " equal " + num(m.species[a].drag) +
+                 "*v_tray_velocity",
+             species_key(a) + ".drag", "mu v_tray (dyn)");
+      sc.add("fix drive_" + std::string(species_name(a)) + " " + species_name(a) + " addforce v_drive_" +
+                 species_name(a) + " 0.0 0.0",
+             "tray.amplitude, tray.frequency, " + species_key(a) + ".drag",
+             "the drag's pull toward the tray velocity, every step at t = step * dt");
+    }
+  } else {
+    sc.comment("tray.amplitude or tray.frequency is 0: the tray does not move, no addforce.");
+  }
+  sc.add("fix flat all enforce2d", "", "last fix: no force or velocity along z");
+  sc.blank();
+}
+
+// The outputs: dump.lammpstrj and series.csv as trayseg run writes them.
+// `count`: discs per species.
+void add_outputs(Script& sc, const Scenario& s, const LammpsDeck& deck, const std::size_t count[kSpeciesCount]) {
+  sc.comment("Outputs, as trayseg run writes them: dump.lammpstrj (type 1 = big, 2 = small) and");
+  sc.comment("series.csv (t, ke_big, ke_small, kT_big, kT_small, max_overlap_over_D (not computed");
+  sc.comment("here: left empty), wall_pressure = (F_bottom + F_top) / (2 Lx) averaged over each interval).");
+  const std::string N = num(deck.series_every);
+  for (int a = 0; a < kSpeciesCount; ++a) {
+    const std::string n = species_name(a);
+    sc.add("compute ke_" + n + " " + n + " ke", "", "sum M v^2 / 2 (erg)");
+    sc.add("compute temp_" + n + " " + n + " temp/com", "", "about the species mean velocity");
+    sc.add("compute_modify temp_" + n + " extra/dof 0", "",
+           "2 N degrees of freedom: k_B T = M <|v - <v>|^2> / 2, trayseg's kT");
+  }
+  for (int a = 0; a < kSpeciesCount; ++a)
+    for (const char* side : {"lo", "hi"}) {
+      const std::string id = std::string("wall_") + species_name(a) + "_" + side;
+      sc.add("compute " + id + " " + species_name(a) + " reduce sum f_" + id + "[3]", "",
+             "y force of that wall on the species (dyn)");
+    }
+  sc.add("fix wall_average all ave/time 1 " + N + " " + N +
+             " c_wall_big_lo c_wall_big_hi c_wall_small_lo c_wall_small_hi",
+         "run.series_interval", "mean over every step of each interval");
+  sc.add("variable row_t equal time");
+  for (int a = 0; a < kSpeciesCount; ++a) {
+    const std::string n = species_name(a);
+    // An empty species has no temperature; trayseg writes 0 then.
+    sc.add("variable row_ke_" + n + " equal " + (count[a] ? "c_ke_" + n : std::string("0")));
+    sc.add("variable row_kT_" + n + " equal " +
+           (count[a] ? num(kLammpsBoltzmannCgs) + "*c_temp_" + n : std::string("0")),
+           "", "erg");
+  }
+  sc.add("variable row_wall_pressure equal (f_wall_average[1]-f_wall_average[2]+f_wall_average[3]-"
+         "f_wall_average[4])/(2*" + num(s.Lx) + ")",
+         "tray.Lx", "dyn/cm; the top wall pushes toward -y");
+  for (const char* v : {"t", "ke_big", "ke_small", "kT_big", "kT_small", "wall_pressure"})
+    sc.add(std::string("variable out_") + v + " format row_" + v + " %.9g");
+  sc.add("variable next_row equal (floor(step/" + N + ")+1)*" + N, "run.series_interval",
+         "every " + N + " steps");
+  sc.add("dump traj all custom " + num(deck.dump_every) + " " + kLammpsDump +
+             " id type radius x y vx vy",
+         "run.dump_interval", "every " + num(deck.dump_every) + " steps");
+  sc.add("dump_modify traj sort id time yes units yes format float %.17g", "",
+         "ITEM: TIME, ITEM: UNITS, ids in order, exact numbers");
+  const std::uint64_t thermo_every =
+      std::max<std::uint64_t>(deck.series_every, deck.steps / 100 / deck.series_every * deck.series_every);
+  sc.add("thermo_style custom step time c_ke_big c_ke_small c_temp_big c_temp_small", "",
+         "the log (T in K); also makes these computes current at step 0");
+  sc.add("thermo " + num(thermo_every));
+  sc.add(std::string("print \"t,ke_big,ke_small,kT_big,kT_small,max_overlap_over_D,wall_pressure\" file ") +
+             kLammpsSeries + " screen no",
+         "", "header of series.csv");
+}
+
+// The runs: step 0, the whole series intervals, the shorter last one.
+void add_runs(Script& sc, const LammpsDeck& deck) {
+  sc.add("run 0", "", "step 0: forces, the first dump frame, the computes for the first row");
+  sc.add("fix series all print v_next_row \"${out_t},${out_ke_big},${out_ke_small},${out_kT_big},"
+         "${out_kT_small},,${out_wall_pressure}\" append " + std::string(kLammpsSeries) +
+             " screen no title ${out_t},${out_ke_big},${out_ke_small},${out_kT_big},${out_kT_small},,",
+         "run.series_interval",
+         "the title is the t = 0 row (no wall average yet), substituted now");
+  // trayseg writes a row every series interval and one at the last step; LAMMPS's
+  // averages end at multiples of their length, so the run is cut in two.
+  const std::uint64_t whole = deck.steps / deck.series_every * deck.series_every;
+  const std::uint64_t rest = deck.steps - whole;
+  if (whole > 0)
+    sc.add("run " + num(whole), "run.duration, run.dt, run.series_interval",
+           rest ? "the whole series intervals of round(duration / dt) = " + num(deck.steps) + " steps"
+                : "steps = round(duration / dt)");
+  sc.add("unfix series");
+  if (rest > 0) {
+    sc.add("unfix wall_average", "", "the last, shorter interval:");
+    sc.add("fix wall_average all ave/time 1 " + num(rest) + " " + num(deck.steps) +
+               " c_wall_big_lo c_wall_big_hi c_wall_small_lo c_wall_small_hi",
+           "run.duration, run.series_interval", "mean over its " + num(rest) + " steps");
+    sc.add("run " + num(rest), "run.duration, run.dt", "up to step " + num(deck.steps));
+    sc.add("print \"${out_t},${out_ke_big},${out_ke_small},${out_kT_big},${out_kT_small},,"
+           "${out_wall_pressure}\" append " + std::string(kLammpsSeries) + " screen no",
+           "", "the row of the last step");
+  }
+  if (deck.steps % deck.dump_every != 0) {
+    sc.add("undump traj", "", "the last step is no multiple of the dump interval:");
+    sc.add(std::string("write_dump all custom ") + kLammpsDump +
+               " id type radius x y vx vy modify sort id time yes format float %.17g append yes",
+           "run.duration", "the final frame, as trayseg run writes it");
+  }
+}
+
+// The script's header: the mapping from scenario keys to commands.
+std::string mapping_header(const Scenario& s, const DiscState& init, const LammpsDeck& deck, const Script& sc,
+                           const std::size_t count[kSpeciesCount]) {
+  std::ostringstream head;
+  head << "# trayseg export-lammps: " << s.source << " as a LAMMPS input script (GRANULAR package;\n"
+       << "# tested with LAMMPS 29Sep2021, Debian 12's lammps).\n"
+       << "# The resolved scenario is scenario.toml beside this file.\n"
+       << "# Run: lmp -in " << kLammpsScript << "   or   mpirun -np N lmp -in " << kLammpsScript
+       << "   (run.sh does either)\n"
+       << "# Writes " << kLammpsDump << " and " << kLammpsSeries
+       << "; `trayseg render DIR` draws the dump, docs/lammps.md has the rest.\n"
+       << "# " << init.size() << " discs (" << count[0] << " big, " << count[1] << " small), "
+       << deck.steps << " steps of " << num(s.dt) << " s.\n#\n"
+       << "# Scenario key = value -> the commands it sets (each command names its keys at the right):\n";
+  for (const std::string& key : mapped_keys(s)) {
+    std::vector<std::string> uses;
+    for (const Line& l : sc.lines())
+      if (!l.keys.empty() && names_key(l.keys, key)) {
+        const std::string c = command_name(l.text);
+        if (std::find(uses.begin(), uses.end(), c) == uses.end()) uses.push_back(c);
+      }
+    std::string u;
+    for (const auto& c : uses) u += (u.empty() ? "" : "; ") + c;
+    if (key == "noise.distribution")
+      u = s.Gamma > 0 ? "\"uniform\" = fix langevin's own variates (nothing to set)"
+                      : "(no noise: noise.Gamma = 0)";
+    if (u.empty()) u = "(read by trayseg only)";
+    head << "#   " << key << " = " << key_value(s, key) << " -> " << u << "\n";
+  }
+  head << "# Not used by the deck: run.backend (the deck replaces the backend), [box2d] (Box2D only),\n"
+       << "# [video] (trayseg render reads them from scenario.toml), [checkpoint] (trayseg run's own).\n\n";
+  return head.str();
+}
+
+// run.sh
+std::string run_script() {
+  std::ostringstream r;
+  r << "#!/bin/sh\n"
+    << "# Runs the exported deck in this folder: ./run.sh [N]\n"
+    << "#   N = 1 (default): " << "lmp -in " << kLammpsScript << "\n"
+    << "#   N > 1:           mpirun -np N lmp -in " << kLammpsScript << "\n"
+    << "# LMP=lmp_mpi ./run.sh 4 picks another LAMMPS binary. As root, Open MPI's mpirun also\n"
+    << "# needs --allow-run-as-root (or OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1).\n"
+    << "set -e\n"
+    << "cd \"$(dirname \"$0\")\"\n"
+    << "LMP=\"${LMP:-lmp}\"\n"
+    << "N=\"${1:-1}\"\n"
+    << "if [ \"$N\" -gt 1 ]; then\n"
+    << "  exec mpirun -np \"$N\" \"$LMP\" -in " << kLammpsScript << " -log log.lammps\n"
+    << "else\n"
+    << "  exec \"$LMP\" -in " << kLammpsScript << " -log log.lammps\n"
+    << "fi\n";
+  return r.str();
+}
+
 }  // namespace
 
 void check_lammps_exportable(const Scenario& s, const DiscState& init) {
@@ -235,278 +516,27 @@ LammpsDeck make_lammps_deck(const Scenario& s, const DiscState& init) {
   Model m = s.model();
   m.dt = s.dt;  // the deck's step is run.dt (Box2D's step is irrelevant here)
   LammpsDeck deck;
-  deck.steps = std::uint64_t(std::llround(s.duration / s.dt));
-  deck.dump_every = std::max<std::uint64_t>(1, std::uint64_t(std::llround(s.dump_interval / s.dt)));
-  deck.series_every = std::max<std::uint64_t>(1, std::uint64_t(std::llround(s.series_interval / s.dt)));
-  const bool noise = s.Gamma > 0;
-  const bool drive = s.amplitude > 0 && s.frequency > 0;
-  if (noise) {
+  deck.steps = steps_of(s.duration, s.dt);
+  deck.dump_every = std::max<std::uint64_t>(1, steps_of(s.dump_interval, s.dt));
+  deck.series_every = std::max<std::uint64_t>(1, steps_of(s.series_interval, s.dt));
+  if (s.Gamma > 0) {
     deck.seed_big = lammps_seed(s.seed, 0);
     deck.seed_small = lammps_seed(s.seed, 1);
   }
   std::size_t count[kSpeciesCount] = {0, 0};
   for (std::size_t i = 0; i < init.size(); ++i) ++count[init.species[i]];
-  const std::string sk[kSpeciesCount] = {"species.big", "species.small"};
-
-  // ---- data file: ids in disc order, type = species + 1.
-  {
-    std::ostringstream d;
-    d << "trayseg export-lammps: initial state of " << s.source
-      << " (init.kind = " << s.init_kind << "), cgs units; read by in.trayseg\n\n"
-      << init.size() << " atoms\n2 atom types\n\n"
-      << "0 " << num(s.Lx) << " xlo xhi\n0 " << num(s.Ly) << " ylo yhi\n-0.5 0.5 zlo zhi\n\n"
-      << "Atoms # sphere\n\n";
-    // Columns: id type diameter density x y z. LAMMPS 29Sep2021 makes the mass
-    // density * 4/3 pi r^3 even in 2d (newer versions may use the disc area);
-    // the density written here gives M with the sphere rule, and in.trayseg
-    // sets every mass explicitly anyway, so all small discs weigh M_s
-    // whatever their diameter.
-    char buf[256];
-    for (std::size_t i = 0; i < init.size(); ++i) {
-      const int sp = init.species[i];
-      const double r = 0.5 * init.diameter[i];
-      const double density = m.species[sp].mass / (4.0 / 3.0 * kPi * r * r * r);
-      std::snprintf(buf, sizeof buf, "%zu %d %.17g %.17g %.17g %.17g 0\n", i + 1, sp + 1,
-                    init.diameter[i], density, init.x[i], init.y[i]);
-      d << buf;
-    }
-    d << "\nVelocities\n\n";
-    for (std::size_t i = 0; i < init.size(); ++i) {
-      std::snprintf(buf, sizeof buf, "%zu %.17g %.17g 0 0 0 0\n", i + 1, init.vx[i], init.vy[i]);
-      d << buf;
-    }
-    deck.data = d.str();
-  }
-
-  // ---- input script.
+  deck.data = data_file(s, m, init);
   Script sc;
-  sc.add("units cgs", "", "cm, g, s; forces in dyn, energies in erg");
-  sc.add("dimension 2", "", "a monolayer");
-  sc.add("atom_style sphere", "", "per-disc radius and mass");
-  sc.add("boundary p f p", "tray.Lx, tray.Ly", "periodic along the drive (x), walls in y");
-  sc.add("comm_modify vel yes", "", "pair granular needs the velocities of ghost discs");
-  sc.add("newton on");
-  sc.add(std::string("read_data ") + kLammpsData, "init.*, species.*.diameter, species.*.diameter_sd, "
-         "species.*.area_fraction, species.*.count, tray.Lx, tray.Ly, run.seed",
-         "the initial state of trayseg's build_initial_state");
-  sc.add("group big type 1", "", "species 0");
-  sc.add("group small type 2", "", "species 1");
-  for (int a = 0; a < kSpeciesCount; ++a)
-    sc.add("set type " + std::to_string(a + 1) + " mass " + num(m.species[a].mass), sk[a] + ".mass",
-           "M (g), the same for every disc of the species");
-  sc.add("timestep " + num(s.dt), "run.dt", "s (velocity Verlet)");
-  sc.add("neighbor " + num(s.skin) + " bin", "reference.skin", "neighbour-list skin (cm)");
-  sc.add("neigh_modify delay 0 every 1 check yes", "", "rebuilt when a disc has moved half the skin");
-  sc.blank();
-  sc.comment("Contacts, eq. (1): f_n = k_n d - gamma_n m_eff v_n, m_eff = M_i M_j / (M_i + M_j),");
-  sc.comment("gamma_n = 2 L w / pi, L = -ln e, w = sqrt(k_n / m_eff) / sqrt(1 + L^2 / pi^2), per pair");
-  sc.comment("(physics/model/contact_law.hpp). hooke = linear spring; damping mass_velocity multiplies the");
-  sc.comment("coefficient by m_eff; tangential force off (mu = 0); no rotation is integrated.");
-  sc.add("pair_style granular");
-  for (int a = 0; a < kSpeciesCount; ++a)
-    for (int b = a; b < kSpeciesCount; ++b) {
-      const double meff = effective_mass(m.species[a].mass, m.species[b].mass);
-      const PairCoefficients c = m.pair(a, b);
-      sc.add("pair_coeff " + std::to_string(a + 1) + " " + std::to_string(b + 1) + " hooke " +
-                 num(c.kn) + " " + num(c.gamma_meff / meff) +
-                 " tangential linear_nohistory 0 0 damping mass_velocity",
-             "contact.kn, contact.restitution, " + sk[a] + ".mass" +
-                 (a == b ? std::string() : ", " + sk[b] + ".mass"),
-             std::string(kSpeciesName[a]) + "-" + kSpeciesName[b] + ": gamma_n (1/s) for m_eff = " +
-                 num(meff) + " g, t_c = " + num(c.contact_time) + " s");
-    }
-  sc.blank();
-  sc.comment("Walls y = 0 and y = Ly: the same law with the wall as an infinite mass (m_eff = M_i),");
-  sc.comment("frictionless; one fix per species (its gamma_n) and wall (its force, for the pressure).");
-  for (int a = 0; a < kSpeciesCount; ++a) {
-    const PairCoefficients c = m.wall(a);
-    const std::string law = " wall/gran granular hooke " + num(c.kn) + " " +
-                            num(c.gamma_meff / m.species[a].mass) +
-                            " tangential linear_nohistory 0 0 damping mass_velocity yplane ";
-    const std::string keys = "contact.kn, contact.restitution, " + sk[a] + ".mass";
-    sc.add("fix wall_" + std::string(kSpeciesName[a]) + "_lo " + kSpeciesName[a] + law + "0 NULL contacts",
-           keys, "y = 0");
-    sc.add("fix wall_" + std::string(kSpeciesName[a]) + "_hi " + kSpeciesName[a] + law + "NULL " +
-               num(s.Ly) + " contacts",
-           keys + ", tray.Ly", "y = Ly (cm)");
-  }
-  sc.blank();
-  sc.add("fix integrate all nve", "", "velocity Verlet of positions and velocities");
-  sc.blank();
-  sc.comment("Tray drag and noise, eqs. (2)-(3): M dv/dt = -mu (v - v_tray) + xi, <xi xi> = 2 Gamma delta.");
-  if (noise) {
-    sc.comment("fix langevin: drag -(M/damp) v and a uniform random force of variance 24 k_B T (M/damp) / dt / 12");
-    sc.comment("= 2 Gamma / dt per component with damp = M/mu and k_B T = Gamma/mu; a stream per species,");
-    sc.comment("seeded from run.seed (+ the MPI rank): the same statistics as trayseg, not the same bits.");
-    for (int a = 0; a < kSpeciesCount; ++a) {
-      const double kT = s.Gamma / m.species[a].drag;
-      const double T = kT / kLammpsBoltzmannCgs;
-      sc.add("fix bath_" + std::string(kSpeciesName[a]) + " " + kSpeciesName[a] + " langevin " + num(T) +
-                 " " + num(T) + " " + num(m.species[a].mass / m.species[a].drag) + " " +
-                 std::to_string(a == 0 ? deck.seed_big : deck.seed_small),
-             "noise.Gamma, " + sk[a] + ".mass, " + sk[a] + ".drag, run.seed",
-             "T = (Gamma/mu) / k_B (K) with kT = " + num(kT) + " erg, k_B = " +
-                 num(kLammpsBoltzmannCgs) + " erg/K; damp = M/mu (s)");
-    }
-  } else {
-    sc.comment("noise.Gamma = 0: drag alone, fix viscous (no random numbers are drawn).");
-    for (int a = 0; a < kSpeciesCount; ++a)
-      sc.add("fix bath_" + std::string(kSpeciesName[a]) + " " + kSpeciesName[a] + " viscous " +
-                 num(m.species[a].drag),
-             "noise.Gamma, " + sk[a] + ".drag", "force -mu v, mu (g/s)");
-  }
-  if (drive) {
-    const double w = m.drive.omega(), V = m.drive.amplitude * w;
-    sc.add("variable tray_velocity equal " + num(V) + "*sin(" + num(w) + "*time)",
-           "tray.amplitude, tray.frequency", "v_tray = A w sin(w t), w = 2 pi nu (cm/s)");
-    for (int a = 0; a < kSpeciesCount; ++a) {
-      sc.add("variable drive_" + std::string(kSpeciesName[a]) + " equal " + num(m.species[a].drag) +
-                 "*v_tray_velocity",
-             sk[a] + ".drag", "mu v_tray (dyn)");
-      sc.add("fix drive_" + std::string(kSpeciesName[a]) + " " + kSpeciesName[a] + " addforce v_drive_" +
-                 kSpeciesName[a] + " 0.0 0.0",
-             "tray.amplitude, tray.frequency, " + sk[a] + ".drag",
-             "the drag's pull toward the tray velocity, every step at t = step * dt");
-    }
-  } else {
-    sc.comment("tray.amplitude or tray.frequency is 0: the tray does not move, no addforce.");
-  }
-  sc.add("fix flat all enforce2d", "", "last fix: no force or velocity along z");
-  sc.blank();
-
-  // ---- outputs.
-  sc.comment("Outputs, as trayseg run writes them: dump.lammpstrj (type 1 = big, 2 = small) and");
-  sc.comment("series.csv (t, ke_big, ke_small, kT_big, kT_small, max_overlap_over_D (not computed");
-  sc.comment("here: left empty), wall_pressure = (F_bottom + F_top) / (2 Lx) averaged over each interval).");
-  const std::string N = num(deck.series_every);
-  for (int a = 0; a < kSpeciesCount; ++a) {
-    const std::string n = kSpeciesName[a];
-    sc.add("compute ke_" + n + " " + n + " ke", "", "sum M v^2 / 2 (erg)");
-    sc.add("compute temp_" + n + " " + n + " temp/com", "", "about the species mean velocity");
-    sc.add("compute_modify temp_" + n + " extra/dof 0", "",
-           "2 N degrees of freedom: k_B T = M <|v - <v>|^2> / 2, trayseg's kT");
-  }
-  for (int a = 0; a < kSpeciesCount; ++a)
-    for (const char* side : {"lo", "hi"}) {
-      const std::string id = std::string("wall_") + kSpeciesName[a] + "_" + side;
-      sc.add("compute " + id + " " + kSpeciesName[a] + " reduce sum f_" + id + "[3]", "",
-             "y force of that wall on the species (dyn)");
-    }
-  sc.add("fix wall_average all ave/time 1 " + N + " " + N +
-             " c_wall_big_lo c_wall_big_hi c_wall_small_lo c_wall_small_hi",
-         "run.series_interval", "mean over every step of each interval");
-  sc.add("variable row_t equal time");
-  for (int a = 0; a < kSpeciesCount; ++a) {
-    const std::string n = kSpeciesName[a];
-    // An empty species has no temperature; trayseg writes 0 then.
-    sc.add("variable row_ke_" + n + " equal " + (count[a] ? "c_ke_" + n : std::string("0")));
-    sc.add("variable row_kT_" + n + " equal " +
-           (count[a] ? num(kLammpsBoltzmannCgs) + "*c_temp_" + n : std::string("0")),
-           "", "erg");
-  }
-  sc.add("variable row_wall_pressure equal (f_wall_average[1]-f_wall_average[2]+f_wall_average[3]-"
-         "f_wall_average[4])/(2*" + num(s.Lx) + ")",
-         "tray.Lx", "dyn/cm; the top wall pushes toward -y");
-  for (const char* v : {"t", "ke_big", "ke_small", "kT_big", "kT_small", "wall_pressure"})
-    sc.add(std::string("variable out_") + v + " format row_" + v + " %.9g");
-  sc.add("variable next_row equal (floor(step/" + N + ")+1)*" + N, "run.series_interval",
-         "every " + N + " steps");
-  sc.add("dump traj all custom " + num(deck.dump_every) + " " + kLammpsDump +
-             " id type radius x y vx vy",
-         "run.dump_interval", "every " + num(deck.dump_every) + " steps");
-  sc.add("dump_modify traj sort id time yes units yes format float %.17g", "",
-         "ITEM: TIME, ITEM: UNITS, ids in order, exact numbers");
-  const std::uint64_t thermo_every =
-      std::max<std::uint64_t>(deck.series_every, deck.steps / 100 / deck.series_every * deck.series_every);
-  sc.add("thermo_style custom step time c_ke_big c_ke_small c_temp_big c_temp_small", "",
-         "the log (T in K); also makes these computes current at step 0");
-  sc.add("thermo " + num(thermo_every));
-  sc.add(std::string("print \"t,ke_big,ke_small,kT_big,kT_small,max_overlap_over_D,wall_pressure\" file ") +
-             kLammpsSeries + " screen no",
-         "", "header of series.csv");
-  sc.add("run 0", "", "step 0: forces, the first dump frame, the computes for the first row");
-  sc.add("fix series all print v_next_row \"${out_t},${out_ke_big},${out_ke_small},${out_kT_big},"
-         "${out_kT_small},,${out_wall_pressure}\" append " + std::string(kLammpsSeries) +
-             " screen no title ${out_t},${out_ke_big},${out_ke_small},${out_kT_big},${out_kT_small},,",
-         "run.series_interval",
-         "the title is the t = 0 row (no wall average yet), substituted now");
-  // trayseg writes a row every series interval and one at the last step; LAMMPS's
-  // averages end at multiples of their length, so the run is cut in two.
-  const std::uint64_t whole = deck.steps / deck.series_every * deck.series_every;
-  const std::uint64_t rest = deck.steps - whole;
-  if (whole > 0)
-    sc.add("run " + num(whole), "run.duration, run.dt, run.series_interval",
-           rest ? "the whole series intervals of round(duration / dt) = " + num(deck.steps) + " steps"
-                : "steps = round(duration / dt)");
-  sc.add("unfix series");
-  if (rest > 0) {
-    sc.add("unfix wall_average", "", "the last, shorter interval:");
-    sc.add("fix wall_average all ave/time 1 " + num(rest) + " " + num(deck.steps) +
-               " c_wall_big_lo c_wall_big_hi c_wall_small_lo c_wall_small_hi",
-           "run.duration, run.series_interval", "mean over its " + num(rest) + " steps");
-    sc.add("run " + num(rest), "run.duration, run.dt", "up to step " + num(deck.steps));
-    sc.add("print \"${out_t},${out_ke_big},${out_ke_small},${out_kT_big},${out_kT_small},,"
-           "${out_wall_pressure}\" append " + std::string(kLammpsSeries) + " screen no",
-           "", "the row of the last step");
-  }
-  if (deck.steps % deck.dump_every != 0) {
-    sc.add("undump traj", "", "the last step is no multiple of the dump interval:");
-    sc.add(std::string("write_dump all custom ") + kLammpsDump +
-               " id type radius x y vx vy modify sort id time yes format float %.17g append yes",
-           "run.duration", "the final frame, as trayseg run writes it");
-  }
-
-  // ---- header: the mapping from scenario keys to commands.
-  std::ostringstream head;
-  head << "# trayseg export-lammps: " << s.source << " as a LAMMPS input script (GRANULAR package;\n"
-       << "# tested with LAMMPS 29Sep2021, Debian 12's lammps).\n"
-       << "# The resolved scenario is scenario.toml beside this file.\n"
-       << "# Run: lmp -in " << kLammpsScript << "   or   mpirun -np N lmp -in " << kLammpsScript
-       << "   (run.sh does either)\n"
-       << "# Writes " << kLammpsDump << " and " << kLammpsSeries
-       << "; `trayseg render DIR` draws the dump, docs/lammps.md has the rest.\n"
-       << "# " << init.size() << " discs (" << count[0] << " big, " << count[1] << " small), "
-       << deck.steps << " steps of " << num(s.dt) << " s.\n#\n"
-       << "# Scenario key = value -> the commands it sets (each command names its keys at the right):\n";
-  for (const std::string& key : mapped_keys(s)) {
-    std::vector<std::string> uses;
-    for (const Line& l : sc.lines())
-      if (!l.keys.empty() && names_key(l.keys, key)) {
-        const std::string c = command_name(l.text);
-        if (std::find(uses.begin(), uses.end(), c) == uses.end()) uses.push_back(c);
-      }
-    std::string u;
-    for (const auto& c : uses) u += (u.empty() ? "" : "; ") + c;
-    if (key == "noise.distribution")
-      u = s.Gamma > 0 ? "\"uniform\" = fix langevin's own variates (nothing to set)"
-                      : "(no noise: noise.Gamma = 0)";
-    if (u.empty()) u = "(read by trayseg only)";
-    head << "#   " << key << " = " << key_value(s, key) << " -> " << u << "\n";
-  }
-  head << "# Not used by the deck: run.backend (the deck replaces the backend), [box2d] (Box2D only),\n"
-       << "# [video] (trayseg render reads them from scenario.toml), [checkpoint] (trayseg run's own).\n\n";
-  deck.script = head.str() + sc.render();
-
-  // ---- run.sh
-  std::ostringstream r;
-  r << "#!/bin/sh\n"
-    << "# Runs the exported deck in this folder: ./run.sh [N]\n"
-    << "#   N = 1 (default): " << "lmp -in " << kLammpsScript << "\n"
-    << "#   N > 1:           mpirun -np N lmp -in " << kLammpsScript << "\n"
-    << "# LMP=lmp_mpi ./run.sh 4 picks another LAMMPS binary. As root, Open MPI's mpirun also\n"
-    << "# needs --allow-run-as-root (or OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1).\n"
-    << "set -e\n"
-    << "cd \"$(dirname \"$0\")\"\n"
-    << "LMP=\"${LMP:-lmp}\"\n"
-    << "N=\"${1:-1}\"\n"
-    << "if [ \"$N\" -gt 1 ]; then\n"
-    << "  exec mpirun -np \"$N\" \"$LMP\" -in " << kLammpsScript << " -log log.lammps\n"
-    << "else\n"
-    << "  exec \"$LMP\" -in " << kLammpsScript << " -log log.lammps\n"
-    << "fi\n";
-  deck.run_sh = r.str();
+  add_setup(sc, s, m);
+  add_contacts(sc, s, m);
+  add_bath_and_drive(sc, s, m, deck);
+  add_outputs(sc, s, deck, count);
+  add_runs(sc, deck);
+  deck.script = mapping_header(s, init, deck, sc, count) + sc.render();
+  deck.run_sh = run_script();
   return deck;
 }
+
 
 int export_lammps_command(const ExportLammpsOptions& o) {
   const fs::path out = o.out.empty() ? fs::path("runs") / ("lammps_" + fs::path(o.scenario).stem().string())
