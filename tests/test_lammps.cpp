@@ -24,6 +24,8 @@
 #include "app/studies/lammps_peer.hpp"
 #include "app/io/scenario.hpp"
 
+#include "app/util/format.hpp"
+
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -556,14 +558,7 @@ TEST(LammpsExport, DeckSettingsAndMapping) {
                            "\nfix flat all enforce2d", "\ntimestep 6e-06", "\nrun 8333"})
     EXPECT_NE(deck.script.find(line), std::string::npos) << line;
   const Model m = s.model();
-  auto gamma_text = [](double g) {
-    char b[64];
-    for (int p = 1; p <= 17; ++p) {
-      std::snprintf(b, sizeof b, "%.*g", p, g);
-      if (std::strtod(b, nullptr) == g) break;
-    }
-    return std::string(b);
-  };
+  auto gamma_text = [](double g) { return exact_number(g); };  // the deck's text of a non-integer
   for (auto [a, b] : {std::pair{0, 0}, std::pair{0, 1}, std::pair{1, 1}}) {
     const double meff = effective_mass(m.species[a].mass, m.species[b].mass);
     const std::string want = "pair_coeff " + std::to_string(a + 1) + " " + std::to_string(b + 1) +

@@ -26,18 +26,11 @@ namespace fs = std::filesystem;
 namespace {
 
 
-// Shortest decimal text that reads back as exactly v.
+// The deck's numbers: the shortest text that reads back as exactly v
+// (exact_number), but integers in plain digits (200000, not 2e+05).
 std::string num(double v) {
-  char buf[64];
-  if (v == std::floor(v) && std::abs(v) < 1e15) {  // integers in plain digits: 40, not 4e+01
-    std::snprintf(buf, sizeof buf, "%.0f", v);
-    return buf;
-  }
-  for (int prec = 1; prec <= 17; ++prec) {
-    std::snprintf(buf, sizeof buf, "%.*g", prec, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  return buf;
+  if (v == std::floor(v) && std::abs(v) < 1e15) return format_number(v, "%.0f");
+  return exact_number(v);
 }
 
 std::string num(std::uint64_t v) { return std::to_string(v); }
