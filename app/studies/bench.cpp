@@ -5,11 +5,9 @@
 #include "app/setup/initial_state.hpp"
 #include "physics/analysis/observables.hpp"
 #include "app/driver/backend_factory.hpp"
+#include "app/driver/guard.hpp"
 #include "app/driver/run.hpp"
-#include "app/driver/run_observers.hpp"
-#include "app/io/output_folder.hpp"
-#include "app/io/summary.hpp"
-#include "app/setup/initial_state.hpp"
+#include "app/driver/simulation.hpp"
 
 #include <immintrin.h>
 #include <pthread.h>
@@ -23,6 +21,8 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 
@@ -131,6 +131,95 @@ double copies_at_once(const std::vector<int>& cores, int copies, double seconds,
   return sum;
 }
 
+// A bench run: the scenario's backend from `init` on `threads` threads,
+// through a Simulation with the guard of `trayseg run`.
+Simulation bench_simulation(const Scenario& s, const DiscState& init, int threads) {
+  SimulationOptions so;
+  so.guard = guard_limits(s.init_max_overlap);
+  return Simulation(make_backend(s, init, threads), so);
+}
+
+// What the bench measured, round by round.
+struct BenchResults {
+  std::map<int, double> best, core_best, copies_best;       // best rate per thread count, core, copies
+  std::map<int, std::vector<double>> round_rate, round_copies;  // per thread count, each round's rate
+  std::map<int, std::uint64_t> hash;                        // final state's hash per thread count
+  std::map<int, std::vector<Backend::PhaseTime>> profile;   // of each thread count's first round
+};
+
+// Each round's ratios a[k] / b[k], and their median.
+void print_rounds(const std::string& what, const std::vector<double>& a, const std::vector<double>& b, bool percent) {
+  if (a.size() != b.size() || a.empty()) return;
+  auto text = [percent](double r) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, percent ? "%.0f%%" : "x%.2f", percent ? 100.0 * r : r);
+    return std::string(buf);
+  };
+  std::vector<double> r;
+  std::printf("%s:", what.c_str());
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    r.push_back(a[k] / b[k]);
+    std::printf(" %s", text(r.back()).c_str());
+  }
+  std::printf("  (median %s)\n", text(median(r)).c_str());
+}
+
+// The summary lines after the rounds; returns whether every thread count
+// ended in the same bits.
+bool print_summary(const BenchOptions& o, BenchResults& res) {
+  const int t1 = o.threads.front();
+  bool same = true;
+  for (int t : o.threads) {
+    same = same && res.hash[t] == res.hash[t1];
+    std::printf("best: threads %d  %.3g particle-steps/s  (x%.2f of %d thread%s)\n", t, res.best[t],
+                res.best[t] / res.best[t1], t1, t1 == 1 ? "" : "s");
+  }
+  if (!res.core_best.empty()) {
+    // Ratios are to the fastest single thread seen (pinned or not), so that
+    // a round the scheduler put on the slower core cannot flatter them.
+    double one = res.best.count(1) ? res.best[1] : 0.0;
+    std::printf("cores:");
+    for (const auto& [c, v] : res.core_best) {
+      std::printf("  core %d %.3g", c, v);
+      one = std::max(one, v);
+    }
+    std::printf(" particle-steps/s (one thread pinned to each)\n");
+    for (int t : o.threads) {
+      if (!res.copies_best.count(t)) continue;
+      std::printf("threads %d: x%.2f of the fastest single thread (%.3g); %d independent copies at once "
+                  "do x%.2f, the most this machine allows; %.0f%% of that reached\n",
+                  t, res.best[t] / one, one, t, res.copies_best[t] / one, 100.0 * res.best[t] / res.copies_best[t]);
+    }
+  }
+  for (int t : o.threads) {
+    if (t == t1) continue;
+    const std::string name = "threads " + std::to_string(t);
+    print_rounds(name + " against threads " + std::to_string(t1) + " of the same round", res.round_rate[t],
+                 res.round_rate[t1], false);
+    if (res.round_copies.count(t))
+      print_rounds(name + " against " + std::to_string(t) + " copies at once of the same round", res.round_rate[t],
+                   res.round_copies[t], true);
+  }
+  for (const auto& [t, phases] : res.profile) {
+    if (phases.empty()) continue;
+    double all = 0;
+    for (const auto& p : phases) all += p.ticks_per_step;
+    std::printf("profile, threads %d (first round; time-stamp counter ticks per step, per thread):", t);
+    for (const auto& p : phases) {
+      std::printf("  %s %.0f (%.0f%%", p.phase.c_str(), p.ticks_per_step, 100.0 * p.ticks_per_step / all);
+      if (p.p99 > 0) std::printf("; a step's: median %.0f, 90%% %.0f, 99%% %.0f", p.median, p.p90, p.p99);
+      std::printf(")");
+    }
+    std::printf("\n");
+  }
+  return same;
+}
+
+// A run the guard stopped ends the bench as a failed `trayseg run` ends.
+struct Stopped {
+  Outcome outcome;
+};
+
 }  // namespace
 
 int bench_command(const BenchOptions& o) {
@@ -145,148 +234,101 @@ int bench_command(const BenchOptions& o) {
     return kExitBadInput;
   }
   const double n = double(init.size());
-  // Warm up past the first contacts: the mixture at rest has none.
-  DiscState warm;
-  {
-    auto b = make_backend(s, init, 1);
-    b->advance(std::uint64_t(0.2 / s.backend_dt()));
-    b->read_state(warm);
-  }
-  // Calibrate the number of steps from a short single-thread run.
-  std::uint64_t steps;
-  {
-    auto b = make_backend(s, warm, 1);
-    const auto t0 = clock::now();
-    b->advance(2000);
-    const double w = std::chrono::duration<double>(clock::now() - t0).count();
-    steps = std::max<std::uint64_t>(2000, std::uint64_t(2000 * o.seconds / w));
-  }
-  std::printf("bench: %s, backend %s, %zu discs, dt = %g s, %llu steps per measurement\n",
-              s.source.c_str(), s.backend.c_str(), init.size(), s.backend_dt(),
-              static_cast<unsigned long long>(steps));
-  // One measurement: particle-steps per second and the final state's hash.
-  std::map<int, std::vector<Backend::PhaseTime>> profile;  // of each thread count's first round
-  auto measure = [&](int threads, double& rate, std::uint64_t& h) {
-    auto b = make_backend(s, warm, threads);
-    const auto t0 = clock::now();
-    b->advance(steps);
-    const double w = std::chrono::duration<double>(clock::now() - t0).count();
-    DiscState end;
-    b->read_state(end);
-    h = state_hash(end);
-    rate = double(steps) * n / w;
-    if (!profile.count(threads)) profile[threads] = b->profile();
-    return w;
+  // Runs `sim` to step `to`; a guard stop throws Stopped.
+  auto run_to = [](Simulation& sim, std::uint64_t to) {
+    Outcome r = sim.run_until(to);
+    if (!r.ok()) throw Stopped{std::move(r)};
   };
-  const int tmax = *std::max_element(o.threads.begin(), o.threads.end());
-  const std::vector<int> cores = o.per_core && tmax > 1 ? allowed_cores() : std::vector<int>{};
-  std::map<int, double> best, core_best, copies_best;
-  // Round by round (a round takes seconds; the machine's speed changes from
-  // minute to minute, so ratios within a round are steadier than ratios of bests).
-  std::map<int, std::vector<double>> round_rate, round_copies;
-  std::map<int, std::uint64_t> hash;
-  for (int r = 0; r < o.rounds; ++r) {
-    for (int t : o.threads) {
-      double rate;
-      const double w = measure(t, rate, hash[t]);
-      best[t] = std::max(best[t], rate);
-      round_rate[t].push_back(rate);
-      std::printf("  round %d  threads %d  %.3g particle-steps/s  %.2f s wall per simulated s  hash %016llx\n",
-                  r + 1, t, rate, w / (double(steps) * s.backend_dt()),
-                  static_cast<unsigned long long>(hash[t]));
+  try {
+    // Warm up past the first contacts: the mixture at rest has none.
+    DiscState warm;
+    {
+      Simulation sim = bench_simulation(s, init, 1);
+      run_to(sim, sim.steps(0.2));
+      warm = sim.state();
     }
-    for (int c : cores) {
-      double rate = 0;
-      std::uint64_t h = 0;
-      if (!on_core(c, [&] { measure(1, rate, h); })) continue;
-      core_best[c] = std::max(core_best[c], rate);
-      std::printf("  round %d  1 thread on core %d  %.3g particle-steps/s\n", r + 1, c, rate);
+    // Calibrate the number of steps from a short single-thread run.
+    std::uint64_t steps;
+    {
+      Simulation sim = bench_simulation(s, warm, 1);
+      const auto t0 = clock::now();
+      run_to(sim, 2000);
+      const double w = std::chrono::duration<double>(clock::now() - t0).count();
+      steps = std::max<std::uint64_t>(2000, std::uint64_t(2000 * o.seconds / w));
     }
-    for (int t : o.threads) {
-      if (t < 2 || std::size_t(t) > cores.size()) continue;
-      const std::uint64_t block = std::max<std::uint64_t>(200, steps / 100);
-      const double rate = copies_at_once(cores, t, o.seconds, [&] {
-        auto b = std::shared_ptr<Backend>(make_backend(s, warm, 1));
-        return std::function<std::uint64_t()>([b, block, n] {
-          b->advance(block);
-          return std::uint64_t(double(block) * n);
-        });
-      });
-      copies_best[t] = std::max(copies_best[t], rate);
-      round_copies[t].push_back(rate);
-      std::printf("  round %d  %d independent single-thread copies at once, one per core  %.3g particle-steps/s in all\n",
-                  r + 1, t, rate);
-    }
-  }
-  const int t1 = o.threads.front();
-  bool same = true;
-  for (int t : o.threads) {
-    same = same && hash[t] == hash[t1];
-    std::printf("best: threads %d  %.3g particle-steps/s  (x%.2f of %d thread%s)\n", t, best[t],
-                best[t] / best[t1], t1, t1 == 1 ? "" : "s");
-  }
-  if (!core_best.empty()) {
-    // Ratios are to the fastest single thread seen (pinned or not), so that
-    // a round the scheduler put on the slower core cannot flatter them.
-    double one = best.count(1) ? best[1] : 0.0;
-    std::printf("cores:");
-    for (const auto& [c, v] : core_best) {
-      std::printf("  core %d %.3g", c, v);
-      one = std::max(one, v);
-    }
-    std::printf(" particle-steps/s (one thread pinned to each)\n");
-    for (int t : o.threads) {
-      if (!copies_best.count(t)) continue;
-      std::printf("threads %d: x%.2f of the fastest single thread (%.3g); %d independent copies at once "
-                  "do x%.2f, the most this machine allows; %.0f%% of that reached\n",
-                  t, best[t] / one, one, t, copies_best[t] / one, 100.0 * best[t] / copies_best[t]);
-    }
-  }
-  // Each round's ratios, and their median.
-  auto print_rounds = [](const std::string& what, const std::vector<double>& a, const std::vector<double>& b,
-                         bool percent) {
-    if (a.size() != b.size() || a.empty()) return;
-    auto text = [percent](double r) {
-      char buf[32];
-      std::snprintf(buf, sizeof buf, percent ? "%.0f%%" : "x%.2f", percent ? 100.0 * r : r);
-      return std::string(buf);
+    std::printf("bench: %s, backend %s, %zu discs, dt = %g s, %llu steps per measurement\n", s.source.c_str(),
+                s.backend.c_str(), init.size(), s.backend_dt(), static_cast<unsigned long long>(steps));
+    BenchResults res;
+    // One measurement: particle-steps per second and the final state's hash.
+    auto measure = [&](int threads, double& rate, std::uint64_t& h) {
+      Simulation sim = bench_simulation(s, warm, threads);
+      const auto t0 = clock::now();
+      run_to(sim, steps);
+      const double w = std::chrono::duration<double>(clock::now() - t0).count();
+      h = state_hash(sim.state());
+      rate = double(steps) * n / w;
+      if (!res.profile.count(threads)) res.profile[threads] = sim.backend().profile();
+      return w;
     };
-    std::vector<double> r;
-    std::printf("%s:", what.c_str());
-    for (std::size_t k = 0; k < a.size(); ++k) {
-      r.push_back(a[k] / b[k]);
-      std::printf(" %s", text(r.back()).c_str());
+    const int tmax = *std::max_element(o.threads.begin(), o.threads.end());
+    const std::vector<int> cores = o.per_core && tmax > 1 ? allowed_cores() : std::vector<int>{};
+    // Round by round (a round takes seconds; the machine's speed changes from
+    // minute to minute, so ratios within a round are steadier than ratios of bests).
+    for (int r = 0; r < o.rounds; ++r) {
+      for (int t : o.threads) {
+        double rate;
+        const double w = measure(t, rate, res.hash[t]);
+        res.best[t] = std::max(res.best[t], rate);
+        res.round_rate[t].push_back(rate);
+        std::printf("  round %d  threads %d  %.3g particle-steps/s  %.2f s wall per simulated s  hash %016llx\n",
+                    r + 1, t, rate, w / (double(steps) * s.backend_dt()), static_cast<unsigned long long>(res.hash[t]));
+      }
+      for (int c : cores) {
+        double rate = 0;
+        std::uint64_t h = 0;
+        if (!on_core(c, [&] { measure(1, rate, h); })) continue;
+        res.core_best[c] = std::max(res.core_best[c], rate);
+        std::printf("  round %d  1 thread on core %d  %.3g particle-steps/s\n", r + 1, c, rate);
+      }
+      for (int t : o.threads) {
+        if (t < 2 || std::size_t(t) > cores.size()) continue;
+        const std::uint64_t block = std::max<std::uint64_t>(200, steps / 100);
+        // A copy the guard stops does no more work; the first stop ends the bench after the round.
+        std::mutex stop_mutex;
+        std::optional<Outcome> stop;
+        const double rate = copies_at_once(cores, t, o.seconds, [&] {
+          auto sim = std::make_shared<Simulation>(bench_simulation(s, warm, 1));
+          auto stopped = std::make_shared<bool>(false);
+          return std::function<std::uint64_t()>([sim, stopped, block, n, &stop_mutex, &stop]() -> std::uint64_t {
+            if (*stopped) return 0;
+            const Outcome r = sim->run_until(sim->step() + block);
+            if (r.ok()) return std::uint64_t(double(block) * n);
+            *stopped = true;
+            const std::lock_guard<std::mutex> lock(stop_mutex);
+            if (!stop) stop = r;
+            return 0;
+          });
+        });
+        if (stop) throw Stopped{*stop};
+        res.copies_best[t] = std::max(res.copies_best[t], rate);
+        res.round_copies[t].push_back(rate);
+        std::printf("  round %d  %d independent single-thread copies at once, one per core  %.3g particle-steps/s in all\n",
+                    r + 1, t, rate);
+      }
     }
-    std::printf("  (median %s)\n", text(median(r)).c_str());
-  };
-  for (int t : o.threads) {
-    if (t == t1) continue;
-    const std::string name = "threads " + std::to_string(t);
-    print_rounds(name + " against threads " + std::to_string(t1) + " of the same round", round_rate[t],
-                 round_rate[t1], false);
-    if (round_copies.count(t))
-      print_rounds(name + " against " + std::to_string(t) + " copies at once of the same round", round_rate[t],
-                   round_copies[t], true);
-  }
-  for (const auto& [t, phases] : profile) {
-    if (phases.empty()) continue;
-    double all = 0;
-    for (const auto& p : phases) all += p.ticks_per_step;
-    std::printf("profile, threads %d (first round; time-stamp counter ticks per step, per thread):", t);
-    for (const auto& p : phases) {
-      std::printf("  %s %.0f (%.0f%%", p.phase.c_str(), p.ticks_per_step, 100.0 * p.ticks_per_step / all);
-      if (p.p99 > 0) std::printf("; a step's: median %.0f, 90%% %.0f, 99%% %.0f", p.median, p.p90, p.p99);
-      std::printf(")");
+    const bool same = print_summary(o, res);
+    if (cores.size() >= 2) {
+      const auto [ticks, ns] = core_round_trip(cores[0], cores[1]);
+      if (ticks > 0)
+        std::printf("one cache line from core %d to core %d and back: %.0f ticks (%.0f ns)\n", cores[0], cores[1], ticks, ns);
     }
-    std::printf("\n");
+    std::printf("final states %s across thread counts\n", same ? "bit-identical" : "DIFFER");
+    return same ? 0 : 1;
+  } catch (const Stopped& e) {
+    std::fflush(stdout);
+    std::cerr << "error: " << e.outcome.message << "\n";
+    return e.outcome.exit_code();
   }
-  if (cores.size() >= 2) {
-    const auto [ticks, ns] = core_round_trip(cores[0], cores[1]);
-    if (ticks > 0)
-      std::printf("one cache line from core %d to core %d and back: %.0f ticks (%.0f ns)\n", cores[0], cores[1], ticks, ns);
-  }
-  std::printf("final states %s across thread counts\n", same ? "bit-identical" : "DIFFER");
-  return same ? 0 : 1;
 }
 
 }  // namespace trayseg
