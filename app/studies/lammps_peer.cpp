@@ -4,6 +4,7 @@
 #include "app/io/dump.hpp"
 #include "app/studies/export_lammps.hpp"
 #include "app/driver/guard.hpp"
+#include "app/driver/simulation.hpp"
 #include "physics/analysis/observables.hpp"
 #include "app/util/shell.hpp"
 
@@ -43,7 +44,8 @@ Scenario isolated_scenario(double dt) {
   return s;
 }
 
-std::uint64_t steps_of(double t, double dt) { return std::max<std::uint64_t>(1, std::uint64_t(std::llround(t / dt))); }
+// steps_of (app/driver/simulation.hpp), at least one step.
+std::uint64_t at_least_one_step(double t, double dt) { return std::max<std::uint64_t>(1, steps_of(t, dt)); }
 
 
 std::string read_text(const fs::path& p) {
@@ -165,7 +167,7 @@ Deterministic measure_lammps_deterministic(const LammpsPeer& p, double dt, const
     const Model m = s.model();
     const int periods = 4;
     const double period = 1.0 / s.frequency, w = 2 * kPi * s.frequency;
-    const std::uint64_t total = std::uint64_t(std::llround(periods * period / dt));
+    const std::uint64_t total = steps_of(periods * period, dt);
     const std::uint64_t every = std::max<std::uint64_t>(1, total / (400 * std::uint64_t(periods)));
     DiscState d;
     double x_centre[kSpeciesCount];
@@ -227,7 +229,7 @@ Deterministic measure_lammps_deterministic(const LammpsPeer& p, double dt, const
         tc_max = std::max(tc_max, m.pair(c.a, c.b).contact_time);
       }
     }
-    s.duration = double(steps_of(kContactStart + 1.5 * tc_max, dt) + 10) * dt;
+    s.duration = double(at_least_one_step(kContactStart + 1.5 * tc_max, dt) + 10) * dt;
     s.dump_interval = dt;
     s.series_interval = s.duration;
     run_lammps(p, s, d, dir / "collisions");
@@ -272,7 +274,7 @@ Deterministic measure_lammps_deterministic(const LammpsPeer& p, double dt, const
       push_case_disc(d, sp, 20.0 + D, y, 0.0, 0.0);
       t_end = std::max(t_end, gap / v + 20 * m.pair(sp, sp).contact_time);
     }
-    s.duration = double(std::uint64_t(std::ceil(t_end / dt))) * dt;
+    s.duration = double(steps_of(t_end, dt)) * dt;  // as measure_chain runs it
     s.dump_interval = s.series_interval = s.duration;
     run_lammps(p, s, d, dir / "chains");
     const auto frames = read_dump((dir / "chains" / kLammpsDump).string());
@@ -293,8 +295,8 @@ StatRun measure_lammps_stat_run(const LammpsPeer& p, double dt, const Scenario& 
   s.seed = seed;
   // Whole sample intervals only, as measure_stat_run samples (its wall-force
   // average ends with the last sample): no short remainder row or frame.
-  const std::uint64_t every = steps_of(o.sample_interval, dt);
-  const std::uint64_t end = steps_of(o.duration, dt) / every * every;
+  const std::uint64_t every = at_least_one_step(o.sample_interval, dt);
+  const std::uint64_t end = at_least_one_step(o.duration, dt) / every * every;
   s.duration = double(end) * dt;
   s.dump_interval = s.series_interval = double(every) * dt;
   StatRun r;
@@ -306,7 +308,7 @@ StatRun measure_lammps_stat_run(const LammpsPeer& p, double dt, const Scenario& 
     return r;
   }
   const Model m = s.model();
-  const double t0 = double(steps_of(o.equilibrate, dt)) * dt + 0.5 * dt;  // samples after the equilibration
+  const double t0 = double(at_least_one_step(o.equilibrate, dt)) * dt + 0.5 * dt;  // samples after the equilibration
   const auto frames = read_dump((dir / kLammpsDump).string());
   int samples = 0;
   std::array<double, kSpeciesCount> kT{};
