@@ -210,10 +210,13 @@ int depletion_command(const DepletionOptions& o) {
         }
       },
       [&](std::size_t k, std::size_t d) {
-        if (o.progress)
+        const double wall = std::chrono::duration<double>(clock::now() - t0).count();
+        if (o.progress && res[k].outcome.ok())
           std::fprintf(stderr, "depletion: gap %.3f cm: F = %+.4f +- %.4f dyn  (%zu/%zu, %.0f s)\n", gaps[k],
-                       res[k].force, res[k].force_err, d, gaps.size(),
-                       std::chrono::duration<double>(clock::now() - t0).count());
+                       res[k].force, res[k].force_err, d, gaps.size(), wall);
+        else if (o.progress)
+          std::fprintf(stderr, "depletion: gap %.3f cm: failed at step %llu  (%zu/%zu, %.0f s)\n", gaps[k],
+                       static_cast<unsigned long long>(res[k].outcome.step), d, gaps.size(), wall);
       });
   for (std::size_t k = 0; k < gaps.size(); ++k)  // the first failed gap in --gaps order
     if (!res[k].outcome.ok()) return fail(out, s, gaps[k], res[k].outcome);
