@@ -35,7 +35,7 @@ Scenario base_scenario(double dt) {
   return s;
 }
 
-// As accuracy.cpp's isolated_model: no drive, no noise, (almost) no drag.
+// As accuracy_cases.cpp's isolated_model: no drive, no noise, (almost) no drag.
 Scenario isolated_scenario(double dt) {
   Scenario s = base_scenario(dt);
   s.amplitude = 0.0;
@@ -160,7 +160,7 @@ Cost measure_lammps_cost(const LammpsPeer& p, double dt, const Scenario& scene, 
 Deterministic measure_lammps_deterministic(const LammpsPeer& p, double dt, const fs::path& dir) {
   Deterministic r;
   // ---- free discs: both species in one deck, far apart, on their steady
-  // trajectories (eq. 5), sampled as accuracy.cpp's measure_free_disc.
+  // trajectories (eq. 5), sampled as accuracy_cases.cpp's measure_free_disc.
   {
     Scenario s = base_scenario(dt);
     s.Gamma = 0.0;
