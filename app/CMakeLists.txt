@@ -1,6 +1,19 @@
 # Scenario and run-folder files (io/), initial states (setup/), the run
 # driver (driver/), the studies (studies/) and the command line (cli/).
 add_library(trayseg_app STATIC
+  cli/accuracy.cpp
+  cli/analyze.cpp
+  cli/bench.cpp
+  cli/commands.cpp
+  cli/compare.cpp
+  cli/depletion.cpp
+  cli/export_lammps.cpp
+  cli/option_checks.cpp
+  cli/render.cpp
+  cli/resume.cpp
+  cli/run.cpp
+  cli/stability.cpp
+  cli/sweep.cpp
   driver/backend_factory.cpp
   driver/guard.cpp
   driver/run.cpp

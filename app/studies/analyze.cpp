@@ -11,7 +11,6 @@
 #include "app/setup/initial_state.hpp"
 #include "app/io/scenario.hpp"
 
-#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -495,26 +494,6 @@ AnalyzeResult analyze(const AnalyzeOptions& o) {
   res.frames = frames.size();
   res.msd_frames = msd_frames;
   return res;
-}
-
-CLI::App* add_analyze_command(CLI::App& app, AnalyzeOptions& o) {
-  auto* c = app.add_subcommand(
-      "analyze", "analysis measures of every frame of a run folder or LAMMPS dump: analysis.csv, analysis.json, g_r.csv, "
-      "interface_spectrum.csv");
-  c->add_option("dir", o.input, "run folder (dump.lammpstrj [+ scenario.toml]) or a dump file")->required();
-  c->add_option("--out", o.out, "output folder, or FILE.csv (default: the input's folder)");
-  c->add_option("--scenario", o.scenario, "scenario file for the drive, masses and time step (default DIR/scenario.toml)");
-  c->add_option("--frequency", o.frequency, "drive frequency without a scenario (Hz; 0 = no drive)");
-  c->add_option("--dt", o.dt, "time per step without a scenario, for frames without ITEM: TIME (s)");
-  c->add_option("--gr-bin", o.gr_bin, "g(r) bin width (units of D_b, default 0.05)");
-  c->add_option("--gr-rmax", o.gr_rmax, "g(r) range (units of D_b, default 4)");
-  c->add_option("--psi6-cutoff", o.psi6_cutoff, "psi_6 neighbour cut-off (units of (D_i + D_j)/2, default 1.4)");
-  c->add_option("--interface-bin", o.interface_bin, "interface bin width (cm, default 1)");
-  c->add_option("--cluster-min", o.cluster_min, "smallest cluster with a shape (discs, default 10)");
-  c->add_option("--growth-from", o.growth_from, "interface growth-rate window start (s)");
-  c->add_option("--growth-to", o.growth_to, "interface growth-rate window end (s)");
-  c->add_option("--average-from", o.average_from, "average g(r) over the frames from this time (s; default: the last half)");
-  return c;
 }
 
 int analyze_command(const AnalyzeOptions& o) {

@@ -35,10 +35,6 @@
 #include <string>
 #include <vector>
 
-namespace CLI {
-class App;
-}
-
 namespace trayseg {
 
 struct AnalyzeError : std::runtime_error {
@@ -72,9 +68,6 @@ struct AnalyzeResult {
 
 // Throws AnalyzeError for bad input, std::runtime_error for a failure to write.
 AnalyzeResult analyze(const AnalyzeOptions& o);
-
-// Registers the subcommand on `app`, filling `o`.
-CLI::App* add_analyze_command(CLI::App& app, AnalyzeOptions& o);
 
 // Runs analyze(): 0, 2 on bad input, 1 on a failure; messages on stderr.
 int analyze_command(const AnalyzeOptions& o);
