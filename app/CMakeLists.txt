@@ -9,6 +9,7 @@ add_library(trayseg_app STATIC
   cli/depletion.cpp
   cli/export_lammps.cpp
   cli/option_checks.cpp
+  cli/parse.cpp
   cli/render.cpp
   cli/resume.cpp
   cli/run.cpp

@@ -16,6 +16,7 @@ add_executable(trayseg_tests
   test_reliability.cpp
   test_lammps.cpp
   test_accuracy.cpp
+  test_cli.cpp
 )
 target_link_libraries(trayseg_tests PRIVATE trayseg_app GTest::gtest_main)
 target_compile_definitions(trayseg_tests PRIVATE

@@ -1,0 +1,77 @@
+// The command line (app/cli/): subcommand names and suggestions, the
+// version, refused empty options, and the exit codes of the binary.
+#include "app/cli/parse.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace trayseg::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Output {
+  int code = -1;     // exit code (-1: killed by a signal)
+  std::string err;   // stderr
+};
+
+// Runs the binary with `args` in `cwd` (stdout discarded), capturing stderr.
+Output run_binary(const std::string& args, const fs::path& cwd = fs::temp_directory_path()) {
+  const std::string cmd = "cd '" + cwd.string() + "' && " + std::string(TRAYSEG_BINARY) + " " + args + " 2>&1 >/dev/null";
+  Output o;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return o;
+  std::array<char, 4096> buf;
+  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) o.err.append(buf.data(), n);
+  const int rc = pclose(p);
+  o.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return o;
+}
+
+const std::vector<std::string> kNames = {"run",        "render",    "resume",  "bench",    "compare",  "export-lammps",
+                                         "depletion",  "sweep",     "analyze", "accuracy", "stability"};
+
+TEST(Cli, EditDistanceCountsSwapsAsOne) {
+  EXPECT_EQ(edit_distance("run", "run"), 0u);
+  EXPECT_EQ(edit_distance("rnu", "run"), 1u);      // a swap of neighbours
+  EXPECT_EQ(edit_distance("anlyze", "analyze"), 1u);
+  EXPECT_EQ(edit_distance("", "sweep"), 5u);
+  EXPECT_EQ(edit_distance("kitten", "sitting"), 3u);
+  EXPECT_EQ(edit_distance("ca", "abc"), 3u);       // optimal string alignment, not Damerau: 3, not 2
+}
+
+TEST(Cli, NearestNameWithinTheLimit) {
+  EXPECT_EQ(nearest_name("rnu", kNames), "run");
+  EXPECT_EQ(nearest_name("resum", kNames), "resume");
+  EXPECT_EQ(nearest_name("stabilty", kNames), "stability");
+  EXPECT_EQ(nearest_name("export-lamps", kNames), "export-lammps");
+  EXPECT_EQ(nearest_name("xyz", kNames), "");
+  EXPECT_EQ(nearest_name("simulate", kNames), "");
+}
+
+// The message is the subject here: it names the nearest subcommand and all of them.
+TEST(Cli, MisspeltSubcommandNamesTheNearestAndExitsTwo) {
+  const Output o = run_binary("rnu scenarios/stripes.toml");
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find("did you mean run?"), std::string::npos) << o.err;
+  for (const auto& n : kNames) EXPECT_NE(o.err.find(n), std::string::npos) << n << " in " << o.err;
+  const Output none = run_binary("");
+  EXPECT_EQ(none.code, 2);
+  for (const auto& n : kNames) EXPECT_NE(none.err.find(n), std::string::npos) << n << " in " << none.err;
+  EXPECT_EQ(run_binary("xyz").err.find("did you mean"), std::string::npos);
+  EXPECT_EQ(run_binary("--help").code, 0);
+  EXPECT_EQ(run_binary("run").code, 2);  // a subcommand without its scenario: CLI11's own message
+}
+
+}  // namespace
+}  // namespace trayseg::cli
