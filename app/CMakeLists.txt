@@ -15,6 +15,7 @@ add_library(trayseg_app STATIC
   cli/run.cpp
   cli/stability.cpp
   cli/sweep.cpp
+  cli/version.cpp
   driver/backend_factory.cpp
   driver/guard.cpp
   driver/run.cpp

@@ -1,6 +1,9 @@
 // The command line (app/cli/): subcommand names and suggestions, the
 // version, refused empty options, and the exit codes of the binary.
 #include "app/cli/parse.hpp"
+#include "app/cli/version.hpp"
+#include "app/io/checkpoint.hpp"
+#include "app/io/summary.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,7 +14,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <memory>
+#include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -21,20 +25,32 @@ namespace {
 namespace fs = std::filesystem;
 
 struct Output {
-  int code = -1;     // exit code (-1: killed by a signal)
-  std::string err;   // stderr
+  int code = -1;    // exit code (-1: killed by a signal)
+  std::string out;  // stdout
+  std::string err;  // stderr
 };
 
-// Runs the binary with `args` in `cwd` (stdout discarded), capturing stderr.
+std::string read_file(const fs::path& p) {
+  std::ifstream f(p);
+  std::stringstream ss;
+  ss << f.rdbuf();
+  return ss.str();
+}
+
+// Runs the binary with `args` in `cwd`, capturing stdout and stderr.
 Output run_binary(const std::string& args, const fs::path& cwd = fs::temp_directory_path()) {
-  const std::string cmd = "cd '" + cwd.string() + "' && " + std::string(TRAYSEG_BINARY) + " " + args + " 2>&1 >/dev/null";
+  const fs::path err = fs::temp_directory_path() / ("trayseg_test_cli_err_" + std::to_string(::getpid()));
+  const std::string cmd =
+      "cd '" + cwd.string() + "' && " + std::string(TRAYSEG_BINARY) + " " + args + " 2>'" + err.string() + "'";
   Output o;
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) return o;
   std::array<char, 4096> buf;
-  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) o.err.append(buf.data(), n);
+  for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) o.out.append(buf.data(), n);
   const int rc = pclose(p);
   o.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  o.err = read_file(err);
+  fs::remove(err);
   return o;
 }
 
@@ -71,6 +87,16 @@ TEST(Cli, MisspeltSubcommandNamesTheNearestAndExitsTwo) {
   EXPECT_EQ(run_binary("xyz").err.find("did you mean"), std::string::npos);
   EXPECT_EQ(run_binary("--help").code, 0);
   EXPECT_EQ(run_binary("run").code, 2);  // a subcommand without its scenario: CLI11's own message
+}
+
+// --version: the project's version on the first line, then each library's.
+TEST(Cli, VersionNamesTheProgramAndItsLibraries) {
+  const Output o = run_binary("--version");
+  EXPECT_EQ(o.code, 0);
+  EXPECT_EQ(o.out, version_text() + "\n");
+  EXPECT_EQ(o.out.substr(0, o.out.find('\n')), std::string("trayseg ") + trayseg_version());
+  for (const auto& [name, version] : library_versions())
+    EXPECT_NE(o.out.find("\n  " + name + " " + version + "\n"), std::string::npos) << name;
 }
 
 }  // namespace
