@@ -99,5 +99,25 @@ TEST(Cli, VersionNamesTheProgramAndItsLibraries) {
     EXPECT_NE(o.out.find("\n  " + name + " " + version + "\n"), std::string::npos) << name;
 }
 
+// --out "" is refused by every subcommand that has --out (it used to mean
+// "not given", the default folder): exit 2, nothing written, the message
+// names --out.
+TEST(Cli, EmptyOutIsRefusedEverywhere) {
+  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
+  const std::vector<std::string> commands = {
+      "run " + scen,       "compare " + scen, "export-lammps " + scen, "depletion " + scen,
+      "sweep " + scen + " --grid run.seed=1,2", "analyze " + scen, "accuracy", "stability"};
+  const fs::path cwd = fs::temp_directory_path() / ("trayseg_test_cli_out_" + std::to_string(::getpid()));
+  for (const auto& c : commands) {
+    fs::remove_all(cwd);
+    fs::create_directories(cwd);
+    const Output o = run_binary(c + " --out ''", cwd);
+    EXPECT_EQ(o.code, 2) << c;
+    EXPECT_EQ(o.err.rfind("--out: ", 0), 0u) << c << ": " << o.err;
+    EXPECT_TRUE(fs::is_empty(cwd)) << c;
+  }
+  fs::remove_all(cwd);
+}
+
 }  // namespace
 }  // namespace trayseg::cli

@@ -38,7 +38,7 @@ Subcommand add_accuracy(CLI::App& app) {
                   "speed_vs_error.csv, speed_vs_error.png, speed_vs_error.md. Measured wall times of its runs "
                   "(--no-statistical alone, the defaults, the segregation stage): docs/accuracy.md");
   c->add_option("--scenario", o->scenario, "scene of the cost and statistical parts")->capture_default_str();
-  c->add_option("--out", o->out, "output folder (default runs/accuracy)");
+  add_out_option(c, o->out, "output folder (default runs/accuracy)");
   c->add_option("--set", o->overrides, "override a scenario key: key=value (repeatable)");
   c->add_option("--reference-dt", o->reference_dt, "reference time steps (s); the smallest is the converged reference")
       ->capture_default_str();

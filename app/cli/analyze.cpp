@@ -14,7 +14,7 @@ Subcommand add_analyze(CLI::App& app) {
       "analyze", "analysis measures of every frame of a run folder or LAMMPS dump: analysis.csv, analysis.json, g_r.csv, "
       "interface_spectrum.csv");
   c->add_option("dir", o->input, "run folder (dump.lammpstrj [+ scenario.toml]) or a dump file")->required();
-  c->add_option("--out", o->out, "output folder, or FILE.csv (default: the input's folder)");
+  add_out_option(c, o->out, "output folder, or FILE.csv (default: the input's folder)");
   c->add_option("--scenario", o->scenario, "scenario file for the drive, masses and time step (default DIR/scenario.toml)");
   c->add_option("--frequency", o->frequency, "drive frequency without a scenario (Hz; 0 = no drive)");
   c->add_option("--dt", o->dt, "time per step without a scenario, for frames without ITEM: TIME (s)");

@@ -15,7 +15,7 @@ Subcommand add_compare(CLI::App& app) {
                  "is Box2D's (box2d.dt, or automatic from the density), at most half the reference's "
                  "stability limit; run.dt is not used; choose a smaller one with --set box2d.dt=...");
   c->add_option("scenario", o->scenario, "scenario file (TOML)")->required();
-  c->add_option("--out", o->out, "output folder (default runs/compare_<scenario name>)");
+  add_out_option(c, o->out, "output folder (default runs/compare_<scenario name>)");
   c->add_option("--set", o->overrides, "override a scenario key for both backends: key=value (repeatable)");
   c->add_option("--threshold", o->threshold, "decorrelation: mean position difference in units of D_b (default 0.5)")
       ->check(positive_real());

@@ -13,7 +13,7 @@ Subcommand add_depletion(CLI::App& app) {
       "depletion", "Fig. 2: two fixed big discs at surface gap r in small discs; mean force F(r) and "
                    "potential V(r)/kT: depletion.csv, depletion.json, depletion.png");
   c->add_option("scenario", o->scenario, "scenario file (TOML), e.g. scenarios/depletion.toml")->required();
-  c->add_option("--out", o->out, "output folder (default runs/depletion_<scenario name>)");
+  add_out_option(c, o->out, "output folder (default runs/depletion_<scenario name>)");
   c->add_option("--set", o->overrides, "override a scenario key: key=value (repeatable)");
   c->add_option("--gaps", o->gaps, "surface gaps (cm): first:step:last or a comma list")->capture_default_str();
   c->add_option("--equilibrate", o->equilibrate, "time before averaging, per gap (s)")->capture_default_str();

@@ -14,7 +14,7 @@ Subcommand add_export_lammps(CLI::App& app) {
       "export-lammps", "write the scenario as a LAMMPS run: in.trayseg, data.trayseg, run.sh "
                        "(its dump.lammpstrj and series.csv read back with trayseg render)");
   c->add_option("scenario", o->scenario, "scenario file (TOML)")->required();
-  c->add_option("--out", o->out, "output folder (default runs/lammps_<scenario name>)");
+  add_out_option(c, o->out, "output folder (default runs/lammps_<scenario name>)");
   c->add_option("--set", o->overrides, "override a scenario key: key=value (repeatable)");
   c->add_flag("--force", o->force, "write into a non-empty output folder");
   return {c, [o] { return export_lammps_command(*o); }};

@@ -32,6 +32,17 @@ CLI::Validator int_range(long lo, long hi) {
 
 CLI::Validator positive_int() { return int_range(1, 1000000000).description(">= 1"); }
 
+CLI::Option* add_out_option(CLI::App* c, std::string& out, const std::string& what) {
+  // No description: the help shows TEXT as before.
+  const CLI::Validator not_empty(
+      [](std::string& in) -> std::string {
+        return in.empty() ? "an empty value names no folder or file: give one, or leave --out out for the default"
+                          : std::string();
+      },
+      "");
+  return c->add_option("--out", out, what)->check(not_empty);
+}
+
 void off_flag(CLI::App* c, const std::string& name, bool& on, const std::string& what) {
   c->add_flag_callback(name, [&on] { on = false; }, what);
 }

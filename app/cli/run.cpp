@@ -11,7 +11,7 @@ Subcommand add_run(CLI::App& app) {
   auto o = std::make_shared<RunOptions>();
   auto* c = app.add_subcommand("run", "run a scenario: dumps, series.csv, summary.json");
   c->add_option("scenario", o->scenario, "scenario file (TOML)")->required();
-  c->add_option("--out", o->out, "output folder (default runs/<scenario name>)");
+  add_out_option(c, o->out, "output folder (default runs/<scenario name>)");
   c->add_option("--set", o->overrides, "override a scenario key: key=value (repeatable)");
   c->add_option("--threads", o->threads, "worker threads (0 = all cores); results do not depend on it")
       ->check(int_range(0, 1024));

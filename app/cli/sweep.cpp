@@ -15,7 +15,7 @@ Subcommand add_sweep(CLI::App& app) {
                "phase_diagram.csv, phase_diagram.png (resumable)");
   c->add_option("scenario", o->scenario, "scenario file (TOML)")->required();
   c->add_option("--grid", o->grid, "an axis: key=v1,v2,... (repeatable; the first is horizontal)")->required();
-  c->add_option("--out", o->out, "output folder (default runs/sweep_<scenario name>); "
+  add_out_option(c, o->out, "output folder (default runs/sweep_<scenario name>); "
                                  "the same command on the same folder resumes");
   c->add_option("--set", o->overrides, "override a scenario key for every point: key=value");
   c->add_option("--jobs", o->jobs, "runs at once, one thread each (0 = all cores)")->check(int_range(0, 1024));
