@@ -15,6 +15,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <new>
+#include <stdexcept>
+#include <utility>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -117,6 +121,33 @@ TEST(Cli, EmptyOutIsRefusedEverywhere) {
     EXPECT_TRUE(fs::is_empty(cwd)) << c;
   }
   fs::remove_all(cwd);
+}
+
+// An exception a command lets through ends with exit 1 and a message, not
+// an abort (exit 134).
+TEST(Cli, EscapedExceptionsExitOne) {
+  auto ends = [](std::function<int()> f) {
+    testing::internal::CaptureStderr();
+    const int code = run_subcommand(Subcommand{nullptr, std::move(f)});
+    return std::make_pair(code, testing::internal::GetCapturedStderr());
+  };
+  const auto oom = ends([]() -> int { throw std::bad_alloc(); });
+  EXPECT_EQ(oom.first, 1);
+  EXPECT_EQ(oom.second.rfind("error: out of memory", 0), 0u) << oom.second;
+  const auto other = ends([]() -> int { throw std::runtime_error("disk full"); });
+  EXPECT_EQ(other.first, 1);
+  EXPECT_EQ(other.second, "error: disk full\n");
+  EXPECT_EQ(ends([]() -> int { throw 42; }).first, 1);
+  EXPECT_EQ(ends([] { return 2; }).first, 2);
+  // Through the binary: sweep's output folder below a regular file (its
+  // create_directories throws; the binary aborted with 134 before).
+  const fs::path file = fs::temp_directory_path() / ("trayseg_test_cli_file_" + std::to_string(::getpid()));
+  std::ofstream(file) << "x";
+  const Output o = run_binary("sweep " + std::string(TRAYSEG_SOURCE_DIR) +
+                              "/scenarios/stripes.toml --grid run.seed=1 --no-progress --out " + (file / "sub").string());
+  EXPECT_EQ(o.code, 1) << o.err;
+  EXPECT_EQ(o.err.rfind("error: ", 0), 0u) << o.err;
+  fs::remove(file);
 }
 
 }  // namespace

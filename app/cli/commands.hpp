@@ -31,6 +31,11 @@ Subcommand add_analyze(CLI::App& app);
 Subcommand add_accuracy(CLI::App& app);
 Subcommand add_stability(CLI::App& app);
 
+// Runs the chosen subcommand. An exception it lets through (std::bad_alloc
+// when memory runs out, any other std::exception, anything else) ends with a
+// message on stderr, "error: ..." naming it, and exit 1, never an abort.
+int run_subcommand(const Subcommand& c);
+
 // All of them, in the order `trayseg --help` lists them.
 std::vector<Subcommand> add_all(CLI::App& app);
 

@@ -14,6 +14,6 @@ int main(int argc, char** argv) {
   const std::vector<trayseg::cli::Subcommand> commands = trayseg::cli::add_all(app);
   if (const auto stop = trayseg::cli::parse_command_line(app, commands, argc, argv)) return *stop;
   for (const auto& c : commands)
-    if (*c.app) return c.run();
+    if (*c.app) return trayseg::cli::run_subcommand(c);
   return trayseg::kExitBadInput;
 }
