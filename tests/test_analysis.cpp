@@ -946,6 +946,34 @@ TEST(AnalyzeCli, BadInputExitsTwoAndWritesNothing) {
   fs::remove_all(dir);
 }
 
+// A scenario file given instead of a run folder: exit 2, nothing written, and
+// the message (its subject) says to run it first, with the command.
+TEST(AnalyzeCli, ScenarioFileIsRefusedWithTheRunCommand) {
+  const fs::path out = fs::temp_directory_path() / "trayseg_analyze_scenario_out";
+  fs::remove_all(out);
+  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
+  EXPECT_EQ(analyze_cli("analyze " + scen + " --out " + out.string()), 2);
+  EXPECT_FALSE(fs::exists(out));
+  // Also without the .toml name: the text reads as TOML.
+  const fs::path copy = fs::temp_directory_path() / "trayseg_analyze_scenario.cfg";
+  fs::copy_file(scen, copy, fs::copy_options::overwrite_existing);
+  for (const std::string& input : {scen, copy.string()}) {
+    AnalyzeOptions o;
+    o.input = input;
+    o.out = out.string();
+    try {
+      analyze(o);
+      ADD_FAILURE() << "no error for " << input;
+    } catch (const AnalyzeError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("scenario file"), std::string::npos) << m;
+      EXPECT_NE(m.find("trayseg run " + input), std::string::npos) << m;
+    }
+  }
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove(copy);
+}
+
 TEST(AnalyzeCli, HandMadeStripesDumpGivesThreeStripes) {
   // A dump of the three-stripe state (two frames, 1 s apart), without a
   // scenario: m* = 3, wavelength 13.33 cm, perpendicular, order ~0.94.

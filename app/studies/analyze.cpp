@@ -12,6 +12,8 @@
 #include "app/io/scenario.hpp"
 
 #include <nlohmann/json.hpp>
+#define TOML_EXCEPTIONS 1
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
@@ -124,6 +126,17 @@ Inputs locate(const AnalyzeOptions& o) {
   return in;
 }
 
+// A file given as the input that is not a dump but a scenario: a .toml
+// file, or one that reads as a TOML table with keys.
+bool is_scenario_file(const fs::path& p) {
+  if (p.extension() == ".toml") return true;
+  try {
+    return !toml::parse_file(p.string()).empty();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 void check_options(const AnalyzeOptions& o) {
   auto positive = [](const char* name, double v) {
     if (!(v > 0) || !std::isfinite(v))
@@ -181,6 +194,9 @@ AnalyzeResult analyze(const AnalyzeOptions& o) {
   try {
     frames = read_dump(in.dump.string());
   } catch (const std::exception& e) {
+    if (in.dump == fs::path(o.input) && is_scenario_file(in.dump))
+      throw AnalyzeError(o.input + ": this is a scenario file, not a run folder or dump; run it first: trayseg run " +
+                         o.input + " (then trayseg analyze runs/" + in.dump.stem().string() + ")");
     throw AnalyzeError(e.what());
   }
   if (frames.empty()) throw AnalyzeError(in.dump.string() + ": no frames");
