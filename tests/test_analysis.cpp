@@ -20,6 +20,7 @@
 #include <random>
 #include <sstream>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace trayseg::test {
 namespace {
@@ -816,6 +817,12 @@ TEST(LiveMeasures, ColumnsAreTheMeasures) {
 
 namespace fs = std::filesystem;
 
+// A path in the temporary folder, unique to this process (test runs of
+// other build folders may share the machine).
+fs::path temp_path(const std::string& name) {
+  return fs::temp_directory_path() / (std::to_string(::getpid()) + "_" + name);
+}
+
 int analyze_cli(const std::string& args) {
   const int rc = std::system((std::string(TRAYSEG_BINARY) + " " + args + " 2>/dev/null").c_str());
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
@@ -844,7 +851,7 @@ std::size_t column(const std::string& name) {
 }
 
 TEST(AnalyzeCli, RunFolderAndDumpFileGiveEveryColumn) {
-  const fs::path run = fs::temp_directory_path() / "trayseg_analyze_run";
+  const fs::path run = temp_path("trayseg_analyze_run");
   fs::remove_all(run);
   // 0.25 s of the stripes scene, a frame every drive period (1/12 s).
   ASSERT_EQ(analyze_cli("run " + std::string(TRAYSEG_SOURCE_DIR) +
@@ -905,7 +912,7 @@ TEST(AnalyzeCli, RunFolderAndDumpFileGiveEveryColumn) {
 
   // The dump file alone: no scenario, so no masses (kT empty) and no drive
   // (every frame in the MSD); --out FILE.csv puts the others beside it.
-  const fs::path other = fs::temp_directory_path() / "trayseg_analyze_other";
+  const fs::path other = temp_path("trayseg_analyze_other");
   fs::remove_all(other);
   ASSERT_EQ(analyze_cli("analyze " + (run / "dump.lammpstrj").string() + " --out " + (other / "a.csv").string()), 0);
   const auto r2 = read_csv(other / "a.csv");
@@ -920,7 +927,7 @@ TEST(AnalyzeCli, RunFolderAndDumpFileGiveEveryColumn) {
 }
 
 TEST(AnalyzeCli, BadInputExitsTwoAndWritesNothing) {
-  const fs::path dir = fs::temp_directory_path() / "trayseg_analyze_bad";
+  const fs::path dir = temp_path("trayseg_analyze_bad");
   fs::remove_all(dir);
   fs::create_directories(dir / "empty");
   {
@@ -949,13 +956,13 @@ TEST(AnalyzeCli, BadInputExitsTwoAndWritesNothing) {
 // A scenario file given instead of a run folder: exit 2, nothing written, and
 // the message (its subject) says to run it first, with the command.
 TEST(AnalyzeCli, ScenarioFileIsRefusedWithTheRunCommand) {
-  const fs::path out = fs::temp_directory_path() / "trayseg_analyze_scenario_out";
+  const fs::path out = temp_path("trayseg_analyze_scenario_out");
   fs::remove_all(out);
   const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
   EXPECT_EQ(analyze_cli("analyze " + scen + " --out " + out.string()), 2);
   EXPECT_FALSE(fs::exists(out));
   // Also without the .toml name: the text reads as TOML.
-  const fs::path copy = fs::temp_directory_path() / "trayseg_analyze_scenario.cfg";
+  const fs::path copy = temp_path("trayseg_analyze_scenario.cfg");
   fs::copy_file(scen, copy, fs::copy_options::overwrite_existing);
   for (const std::string& input : {scen, copy.string()}) {
     AnalyzeOptions o;
@@ -977,7 +984,7 @@ TEST(AnalyzeCli, ScenarioFileIsRefusedWithTheRunCommand) {
 TEST(AnalyzeCli, HandMadeStripesDumpGivesThreeStripes) {
   // A dump of the three-stripe state (two frames, 1 s apart), without a
   // scenario: m* = 3, wavelength 13.33 cm, perpendicular, order ~0.94.
-  const fs::path dir = fs::temp_directory_path() / "trayseg_analyze_stripes";
+  const fs::path dir = temp_path("trayseg_analyze_stripes");
   fs::remove_all(dir);
   fs::create_directories(dir);
   const DiscState d = stripes(3, 6, 0.95);
