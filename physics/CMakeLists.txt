@@ -1,7 +1,11 @@
 # The physics: the model and its force laws (model/), the backends
 # (reference/, box2d/), initial packings (setup/) and the measures (analysis/).
 add_library(trayseg_physics STATIC
-  analysis/analysis.cpp
+  analysis/clusters_interface.cpp
+  analysis/displacement.cpp
+  analysis/mean_force.cpp
+  analysis/order_stripes.cpp
+  analysis/pair_correlation.cpp
   box2d/box2d_backend.cpp
   reference/neighbor_list.cpp
   reference/reference_backend.cpp
