@@ -11,6 +11,7 @@ add_executable(trayseg_tests
   test_compare.cpp
   test_analysis.cpp
   test_scenes.cpp
+  test_sweep.cpp
   test_stability.cpp
   test_checkpoint.cpp
   test_reliability.cpp

@@ -1,0 +1,114 @@
+// `trayseg sweep` (Fig. 1's phase diagram), on small inputs, through the
+// binary: points, refusals, resuming, seed ensembles.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace trayseg {
+namespace {
+
+namespace fs = std::filesystem;
+
+int run_binary(const std::string& args) {
+  const int rc = std::system((std::string(TRAYSEG_BINARY) + " " + args + " >/dev/null 2>&1").c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("trayseg_test_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  return d;
+}
+
+// Rows of cells; a line ending in ',' has an empty last cell.
+std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
+  std::ifstream f(p);
+  std::vector<std::vector<std::string>> rows;
+  for (std::string line; std::getline(f, line);) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// The cell of `row` in the column named `name` (header row 0).
+std::string cell(const std::vector<std::vector<std::string>>& rows, std::size_t row, const std::string& name) {
+  const auto& h = rows.at(0);
+  for (std::size_t k = 0; k < h.size(); ++k)
+    if (h[k] == name) return k < rows.at(row).size() ? rows[row][k] : std::string();
+  ADD_FAILURE() << "no column " << name;
+  return "";
+}
+
+// Two points, one refused (it cannot be packed); the sweep resumes without
+// rerunning a completed point, and refuses a folder of another sweep.
+TEST(Sweep, RunsPointsResumesAndRefusesAnotherSweep) {
+  const fs::path out = fresh_dir("sweep");
+  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
+  const std::string common = "sweep " + scen + " --set run.duration=0.5 --set run.dt=4e-5 --window 0.5 "
+                             "--jobs 2 --no-progress --out " + out.string();
+  ASSERT_EQ(run_binary(common + " --grid species.small.area_fraction=0.1,0.9 --grid species.big.area_fraction=0.1"), 0);
+  const auto rows = read_csv(out / "phase_diagram.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(cell(rows, 1, "status"), "completed");
+  EXPECT_EQ(cell(rows, 2, "status"), "refused");
+  const std::string cls = cell(rows, 1, "class");
+  EXPECT_TRUE(cls == "M" || cls == "LS" || cls == "CS" || cls == "G") << cls;
+  EXPECT_TRUE(fs::exists(out / "phase_diagram.png"));
+  const auto stamp = fs::last_write_time(out / "p000" / "summary.json");
+  ASSERT_EQ(run_binary(common + " --grid species.small.area_fraction=0.1,0.9 --grid species.big.area_fraction=0.1"), 0);
+  EXPECT_EQ(fs::last_write_time(out / "p000" / "summary.json"), stamp);  // not rerun
+  EXPECT_EQ(run_binary(common + " --grid species.small.area_fraction=0.2"), 2);
+  EXPECT_EQ(run_binary(common + " --grid no.such_key=1,2"), 2);
+  fs::remove_all(out);
+  // A grid value wrong on its own (a typo) stops the sweep before any run,
+  // where a point that cannot be packed was left out above.
+  EXPECT_EQ(run_binary(common + " --grid species.small.area_fraction=0.1,abc"), 2);
+  EXPECT_FALSE(fs::exists(out));
+}
+
+// A run.seed axis pools each setting's seeds into ensemble.csv: the mean and
+// standard error there are those of the points in phase_diagram.csv.
+TEST(Sweep, PoolsSeedsIntoAnEnsemblePerSetting) {
+  const fs::path out = fresh_dir("sweep_ensemble");
+  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
+  ASSERT_EQ(run_binary("sweep " + scen + " --set run.duration=0.3 --set run.dt=4e-5 --window 0.3 --jobs 2"
+                       " --no-progress --grid run.seed=1,2,3 --grid tray.frequency=12,16 --out " + out.string()), 0);
+  const auto points = read_csv(out / "phase_diagram.csv");
+  const auto ens = read_csv(out / "ensemble.csv");
+  ASSERT_EQ(points.size(), 7u);
+  ASSERT_EQ(ens.size(), 3u);
+  ASSERT_EQ(ens[0][0], "tray.frequency");
+  for (std::size_t row = 1; row <= 2; ++row) {
+    const std::string freq = cell(ens, row, "tray.frequency");
+    std::vector<double> order;
+    for (std::size_t p = 1; p < points.size(); ++p)
+      if (cell(points, p, "tray.frequency") == freq) order.push_back(std::stod(cell(points, p, "order")));
+    ASSERT_EQ(order.size(), 3u) << freq;
+    EXPECT_EQ(cell(ens, row, "seeds"), "3");
+    EXPECT_EQ(cell(ens, row, "completed"), "3");
+    const double mean = (order[0] + order[1] + order[2]) / 3;
+    double ss = 0;
+    for (double v : order) ss += (v - mean) * (v - mean);
+    const double sem = std::sqrt(ss / 2) / std::sqrt(3.0);
+    EXPECT_NEAR(std::stod(cell(ens, row, "order_mean")), mean, 1e-3) << freq;  // phase_diagram.csv rounds to 4 digits
+    EXPECT_NEAR(std::stod(cell(ens, row, "order_sem")), sem, 1e-3) << freq;
+  }
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace trayseg
