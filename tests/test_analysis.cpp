@@ -792,6 +792,27 @@ TEST(StroboscopicMSD, UniformDriftGivesVTKSquared) {
   EXPECT_THROW(msd.add(d), std::invalid_argument);
 }
 
+// Stroboscopic frames: dump frames 0.499998 s apart (0.5 s at dt = 6e-6,
+// 83333 steps) at 12 Hz are 2.4e-5 periods short of whole periods each, and
+// are taken for 120 frames (60 s); frames a quarter period off are not.
+TEST(StroboscopicFrames, FramesOnWholeStepsNearWholePeriodsAreTaken) {
+  std::vector<double> t;
+  for (int k = 0; k <= 120; ++k) t.push_back(k * 83333 * 6e-6);
+  EXPECT_EQ(stroboscopic_frames(t, 12.0).size(), t.size());
+  EXPECT_TRUE(is_stroboscopic(0.499998, 0.0, 12.0));
+  EXPECT_FALSE(is_stroboscopic(0.5 + 0.25 / 12, 0.0, 12.0));          // a quarter period off
+  EXPECT_FALSE(is_stroboscopic(0.5 + 0.021 / 12, 0.0, 12.0));         // just beyond 0.02 periods
+  EXPECT_TRUE(is_stroboscopic(0.5 + 0.019 / 12, 0.0, 12.0));
+  EXPECT_TRUE(is_stroboscopic(1.0 + 0.25 / 12, 0.25 / 12, 12.0));     // from t_ref, not from 0
+  // Every frame without a drive; none of unknown time with one.
+  EXPECT_TRUE(is_stroboscopic(0.123, 0.0, 0.0));
+  EXPECT_FALSE(is_stroboscopic(std::nan(""), 0.0, 12.0));
+  // A quarter-period dump interval: every fourth frame.
+  std::vector<double> q;
+  for (int k = 0; k < 9; ++k) q.push_back(k * 0.25 / 12);
+  EXPECT_EQ(stroboscopic_frames(q, 12.0), (std::vector<std::size_t>{0, 4, 8}));
+}
+
 // live_measures ----------------------------------------------------------------
 
 TEST(LiveMeasures, ColumnsAreTheMeasures) {

@@ -1,5 +1,5 @@
 // `trayseg sweep` (Fig. 1's phase diagram), on small inputs, through the
-// binary: points, refusals, resuming, seed ensembles.
+// binary: points, refusals, resuming, seed ensembles, the stroboscopic MSD.
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
@@ -106,6 +106,28 @@ TEST(Sweep, PoolsSeedsIntoAnEnsemblePerSetting) {
     const double sem = std::sqrt(ss / 2) / std::sqrt(3.0);
     EXPECT_NEAR(std::stod(cell(ens, row, "order_mean")), mean, 1e-3) << freq;  // phase_diagram.csv rounds to 4 digits
     EXPECT_NEAR(std::stod(cell(ens, row, "order_sem")), sem, 1e-3) << freq;
+  }
+  fs::remove_all(out);
+}
+
+// The stroboscopic MSD (and with it the G class) at a time step that does
+// not divide the dump interval: at dt = 3e-5 the frames fall at 0.24999 s,
+// 0.49998 s (8333 steps apart) and the run's end, 0.50001 s (16667 steps),
+// up to 2.4e-4 periods of the 12 Hz drive off whole periods. Both points have an MSD; the rule of 1e-6 relative
+// that sweep had left it NaN at 3e-5 (a single frame, t = 0).
+TEST(Sweep, StroboscopicMsdAtATimeStepThatDoesNotDivideTheInterval) {
+  const fs::path out = fresh_dir("sweep_strobe");
+  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
+  ASSERT_EQ(run_binary("sweep " + scen + " --set run.duration=0.5 --set run.dump_interval=0.25 --window 0.5"
+                       " --jobs 2 --no-progress --grid run.dt=4e-5,3e-5 --out " + out.string()), 0);
+  const auto rows = read_csv(out / "phase_diagram.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  for (std::size_t row = 1; row <= 2; ++row) {
+    EXPECT_EQ(cell(rows, row, "status"), "completed");
+    const double msd = std::stod(cell(rows, row, "msd_over_Db2"));
+    std::printf("measured: run.dt=%s: msd over 0.5 s = %.4g D_b^2\n", cell(rows, row, "run.dt").c_str(), msd);
+    EXPECT_TRUE(std::isfinite(msd)) << "run.dt=" << cell(rows, row, "run.dt");
+    EXPECT_GT(msd, 0.0);
   }
   fs::remove_all(out);
 }

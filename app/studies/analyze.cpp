@@ -10,6 +10,7 @@
 #include "app/io/summary.hpp"
 #include "app/setup/initial_state.hpp"
 #include "app/io/scenario.hpp"
+#include "app/util/format.hpp"
 
 #include <nlohmann/json.hpp>
 #define TOML_EXCEPTIONS 1
@@ -224,7 +225,6 @@ AnalyzeResult analyze(const AnalyzeOptions& o) {
   const double dt = scenario ? scenario->backend_dt() : o.dt;
   const double frequency =
       scenario ? (scenario->amplitude > 0 ? scenario->frequency : 0.0) : o.frequency;
-  const double period = frequency > 0 ? 1.0 / frequency : kNaN;
   std::optional<Model> model;
   if (scenario) model = scenario->model();
   auto time_of = [&](const DumpFrame& f) {
@@ -321,13 +321,7 @@ AnalyzeResult analyze(const AnalyzeOptions& o) {
     num(nb ? double(st.has_sqrt3_peak) : kNaN);
     txt(to_string(st.phase));
     // Stroboscopic MSD.
-    bool strobe = false;
-    if (!(frequency > 0)) {
-      strobe = true;
-    } else if (std::isfinite(t) && std::isfinite(t_first)) {
-      const double phase = (t - t_first) / period;
-      strobe = std::fabs(phase - std::nearbyint(phase)) <= 0.02;
-    }
+    const bool strobe = is_stroboscopic(t, t_first, frequency);
     if (strobe) {
       msd.add(d);
       ++msd_frames;
@@ -422,8 +416,9 @@ AnalyzeResult analyze(const AnalyzeOptions& o) {
   j["D_b"] = json_number(g_final.D_b);
   j["drive_frequency"] = frequency;
   j["msd"] = {{"frames_used", msd_frames},
-              {"rule", frequency > 0 ? "frames within 0.02 periods of a whole number of periods after the first frame"
-                                     : "no drive: every frame"},
+              {"rule", frequency > 0 ? "frames within " + exact_number(kStroboscopicTolerance) +
+                                         " periods of a whole number of periods after the first frame"
+                                   : std::string("no drive: every frame")},
               {"from_time", json_number(t_first)}};
   nlohmann::json fin;
   for (std::size_t c = 0; c < kAnalysisColumns.size(); ++c) {

@@ -19,8 +19,9 @@
 // FILE_g_r.csv. Any other --out is a folder (created if missing).
 //
 // Stroboscopic MSD: frames whose time since the first frame is within 0.02
-// periods of a whole number of drive periods (the dump interval need not be
-// one period); with no drive (amplitude or frequency 0, or none known) every
+// periods of a whole number of drive periods (is_stroboscopic,
+// physics/analysis/analysis.hpp, as sweep; the dump interval need not be one
+// period); with no drive (amplitude or frequency 0, or none known) every
 // frame. MSD is measured from the first frame. Frames without a known time
 // leave the MSD empty when there is a drive.
 //

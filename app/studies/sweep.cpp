@@ -147,8 +147,8 @@ Classified classify(const fs::path& dir, const SweepOptions& o) {
   c.Sy = sp.Sy_peak;
   c.S_threshold = sp.threshold;
   c.psi6 = big_bond_order(last.discs, s.Lx, s.Ly).local;
-  // Window frames: g(r) summed; MSD over frames at whole drive periods.
-  const double nu = s.frequency;
+  // Window frames: g(r) summed; MSD over the stroboscopic ones (analysis.hpp).
+  const double drive = s.amplitude > 0 ? s.frequency : 0.0;  // (Hz); 0: no drive
   PairCorrelation g;
   bool have_g = false;
   StroboscopicMSD msd(s.Lx);
@@ -156,8 +156,7 @@ Classified classify(const fs::path& dir, const SweepOptions& o) {
     if (f.time < last.time - o.window - 1e-9) continue;
     const PairCorrelation gf = big_pair_correlation(f.discs, s.Lx, s.Ly);
     if (have_g) g.add(gf); else { g = gf; have_g = true; }
-    const double periods = f.time * nu;
-    if (nu <= 0 || std::abs(periods - std::round(periods)) < 1e-6 * std::max(1.0, periods)) msd.add(f.discs);
+    if (is_stroboscopic(f.time, frames.front().time, drive)) msd.add(f.discs);
   }
   const StructureTest st = classify_structure(g);
   c.structure = to_string(st.phase);

@@ -20,7 +20,10 @@
 //            "S_x above S_y", since dense big discs layer at the walls)
 //   g(r)     of the big discs summed over the window's frames; classify_structure
 //   msd      stroboscopic mean-square displacement of the big discs across the
-//            window (frames at whole drive periods), in units of D_b^2
+//            window, in units of D_b^2: the window's frames within 0.02
+//            periods of a whole number of drive periods after the dump's
+//            first frame (is_stroboscopic, physics/analysis/analysis.hpp: the
+//            rule of analyze; every frame without a drive)
 //   striped = stripes and order >= order_segregated
 //   G  (glass)                 not striped and msd < msd_glass
 //   M  (mixed)                 not striped otherwise

@@ -263,6 +263,28 @@ class StroboscopicMSD {
   std::vector<std::uint8_t> species_, fixed_;
 };
 
+// Stroboscopic frames: the samples for StroboscopicMSD, one definition for
+// every command (analyze, sweep). A frame at time t (s) is stroboscopic when
+//   |p - round(p)| <= tolerance,   p = (t - t_ref) * frequency,
+// i.e. within `tolerance` drive periods of a whole number of periods after
+// t_ref (the first frame's time). Dump frames fall on whole time steps: an
+// interval that is not a whole number of steps is rounded to one, and the
+// difference adds up frame after frame. A 0.5 s interval at dt = 6e-6 is
+// 83333 steps, 0.499998 s, 2.4e-5 periods short at 12 Hz per frame. The
+// default tolerance, 0.02 periods, takes such frames for the first ~800
+// frames (400 s), and leaves out frames at other phases of the drive (a
+// quarter period off is 0.25). With no drive (frequency <= 0: amplitude or
+// frequency 0) every frame is stroboscopic; with a drive, a frame of unknown
+// time (t or t_ref not finite) is not.
+inline constexpr double kStroboscopicTolerance = 0.02;  // (drive periods)
+
+bool is_stroboscopic(double t, double t_ref, double frequency,
+                     double tolerance = kStroboscopicTolerance);
+
+// The indices k with is_stroboscopic(t[k], t[0], frequency, tolerance).
+std::vector<std::size_t> stroboscopic_frames(const std::vector<double>& t, double frequency,
+                                             double tolerance = kStroboscopicTolerance);
+
 // ---------------------------------------------------------------------------
 // Like-species clusters and their shape (the no-noise scene: big-disc
 // clusters elongated along x).

@@ -1,5 +1,5 @@
 // Displacements: the per-disc difference of two states and the
-// stroboscopic mean-square displacement (analysis.hpp).
+// stroboscopic mean-square displacement and its frames (analysis.hpp).
 #include "physics/analysis/analysis.hpp"
 
 #include "physics/analysis/pair_search.hpp"
@@ -71,6 +71,21 @@ MSDValue StroboscopicMSD::value() const {
   }
   auto mean = [&](int k) { return cnt[k] ? sum[k] / double(cnt[k]) : kNaN; };
   return MSDValue{mean(0), mean(1), mean(2)};
+}
+
+bool is_stroboscopic(double t, double t_ref, double frequency, double tolerance) {
+  if (!(frequency > 0)) return true;
+  if (!std::isfinite(t) || !std::isfinite(t_ref)) return false;
+  const double p = (t - t_ref) * frequency;
+  return std::fabs(p - std::nearbyint(p)) <= tolerance;
+}
+
+std::vector<std::size_t> stroboscopic_frames(const std::vector<double>& t, double frequency,
+                                             double tolerance) {
+  std::vector<std::size_t> k;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (is_stroboscopic(t[i], t[0], frequency, tolerance)) k.push_back(i);
+  return k;
 }
 
 }  // namespace trayseg
