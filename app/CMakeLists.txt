@@ -33,6 +33,7 @@ add_library(trayseg_app STATIC
   setup/initial_state.cpp
   studies/accuracy.cpp
   studies/analyze.cpp
+  studies/analyze_output.cpp
   studies/bench.cpp
   studies/compare.cpp
   studies/depletion.cpp

@@ -1,32 +1,22 @@
 #include "app/studies/analyze.hpp"
 
-#include "physics/analysis/analysis.hpp"
-#include "app/io/dump.hpp"
-#include "physics/analysis/observables.hpp"
-#include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"
-#include "app/driver/run_observers.hpp"
-#include "app/io/output_folder.hpp"
-#include "app/io/summary.hpp"
-#include "app/setup/initial_state.hpp"
+#include "app/io/dump.hpp"
 #include "app/io/scenario.hpp"
-#include "app/util/format.hpp"
+#include "app/studies/analyze_detail.hpp"
+#include "physics/analysis/analysis.hpp"
+#include "physics/analysis/observables.hpp"
 
-#include <nlohmann/json.hpp>
 #define TOML_EXCEPTIONS 1
 #include <toml++/toml.h>
 
-#include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <optional>
 
 namespace trayseg {
-
-namespace fs = std::filesystem;
 
 // Units: t (s); step (1); n_big, n_small (discs); order, like, like_shuffled
 // (1); m_star (stripe pairs); wavelength (cm); Sx_peak, Sy_peak (1); my_star
@@ -53,48 +43,7 @@ const std::vector<std::string> kAnalysisColumns = {
 
 namespace {
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-struct Cell {
-  double v = kNaN;
-  std::string text;  // non-empty: a text column
-};
-
-using Row = std::vector<Cell>;
-
-std::string csv_cell(const Cell& c) {
-  if (!c.text.empty()) return c.text;
-  if (!std::isfinite(c.v)) return "";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.9g", c.v);
-  return buf;
-}
-
-nlohmann::json json_number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
-nlohmann::json json_peak(const GrPeak& p) {
-  return {{"r_over_D", json_number(p.r)}, {"height", json_number(p.height)}, {"error", json_number(p.error)}};
-}
-
-nlohmann::json json_structure(const StructureTest& t) {
-  nlohmann::json peaks = nlohmann::json::array();
-  for (const auto& p : t.peaks) peaks.push_back(json_peak(p));
-  return {{"phase", to_string(t.phase)},
-          {"has_sqrt3_peak", t.has_sqrt3_peak},
-          {"first_peak", json_peak(t.first)},
-          {"sqrt3_peak", json_peak(t.sqrt3)},
-          {"second_peak", json_peak(t.second)},
-          {"dip", json_number(t.dip)},
-          {"sqrt3_prominence", json_number(t.sqrt3_prominence)},
-          {"peaks", peaks}};
-}
-
-// Where the inputs are.
-struct Inputs {
-  fs::path dump;
-  std::optional<fs::path> scenario;
-  fs::path folder;  // default output folder
-};
+using namespace analyze_detail;
 
 Inputs locate(const AnalyzeOptions& o) {
   Inputs in;
@@ -154,10 +103,6 @@ void check_options(const AnalyzeOptions& o) {
   if (!(o.growth_to >= o.growth_from)) throw AnalyzeError("--growth-to must not be below --growth-from");
 }
 
-struct OutputPaths {
-  fs::path csv, json, g_r, spectrum;
-};
-
 OutputPaths output_paths(const AnalyzeOptions& o, const Inputs& in) {
   OutputPaths p;
   if (!o.out.empty() && fs::path(o.out).extension() == ".csv") {
@@ -177,20 +122,8 @@ OutputPaths output_paths(const AnalyzeOptions& o, const Inputs& in) {
   return p;
 }
 
-}  // namespace
-
-AnalyzeResult analyze(const AnalyzeOptions& o) {
-  // 1. Everything that can refuse the input, before any output.
-  check_options(o);
-  const Inputs in = locate(o);
-  std::optional<Scenario> scenario;
-  if (in.scenario) {
-    try {
-      scenario = load_scenario(in.scenario->string(), {}, nullptr, /*check_files=*/false);
-    } catch (const ScenarioError& e) {
-      throw AnalyzeError(e.what());
-    }
-  }
+// The dump's frames, checked: one box, one disc count, discs between the walls.
+std::vector<DumpFrame> read_frames(const AnalyzeOptions& o, const Inputs& in) {
   std::vector<DumpFrame> frames;
   try {
     frames = read_dump(in.dump.string());
@@ -217,293 +150,208 @@ AnalyzeResult analyze(const AnalyzeOptions& o) {
                            " cm lies outside the walls [0, " + std::to_string(Ly) + "]");
     }
   }
+  return frames;
+}
+
+// Everything that can refuse the input, before any output.
+Loaded load(const AnalyzeOptions& o) {
+  check_options(o);
+  Loaded in;
+  in.where = locate(o);
+  std::optional<Scenario> scenario;
+  if (in.where.scenario) {
+    try {
+      scenario = load_scenario(in.where.scenario->string(), {}, nullptr, /*check_files=*/false);
+    } catch (const ScenarioError& e) {
+      throw AnalyzeError(e.what());
+    }
+  }
+  in.frames = read_frames(o, in.where);
+  in.Lx = in.frames[0].Lx;
+  in.Ly = in.frames[0].Ly;
+  in.discs = in.frames[0].discs.size();
+  const double Lx = in.Lx, Ly = in.Ly;
   if (scenario && (std::fabs(scenario->Lx - Lx) > 1e-9 * Lx || std::fabs(scenario->Ly - Ly) > 1e-9 * Ly))
-    std::cerr << "warning: " << in.scenario->string() << " has a " << scenario->Lx << " x " << scenario->Ly
+    std::cerr << "warning: " << in.where.scenario->string() << " has a " << scenario->Lx << " x " << scenario->Ly
               << " cm tray, the dump " << Lx << " x " << Ly << " cm: the dump's box is used\n";
 
   // Time, drive and masses.
   const double dt = scenario ? scenario->backend_dt() : o.dt;
-  const double frequency =
-      scenario ? (scenario->amplitude > 0 ? scenario->frequency : 0.0) : o.frequency;
-  std::optional<Model> model;
-  if (scenario) model = scenario->model();
-  auto time_of = [&](const DumpFrame& f) {
-    if (std::isfinite(f.time)) return f.time;
-    return dt > 0 ? double(f.step) * dt : kNaN;
-  };
-  std::vector<double> times(frames.size());
-  for (std::size_t k = 0; k < frames.size(); ++k) times[k] = time_of(frames[k]);
-
-  const OutputPaths out = output_paths(o, in);
-  PairCorrelationOptions gopt;
-  gopt.bin_width = o.gr_bin;
-  gopt.r_max = o.gr_rmax;
-  ClusterOptions copt;
-  copt.min_size = o.cluster_min;
-  InterfaceOptions iopt;
-  iopt.bin_width = o.interface_bin;
+  in.frequency = scenario ? (scenario->amplitude > 0 ? scenario->frequency : 0.0) : o.frequency;
+  if (scenario) in.model = scenario->model();
+  in.times.resize(in.frames.size());
+  for (std::size_t k = 0; k < in.frames.size(); ++k) {
+    const DumpFrame& f = in.frames[k];
+    in.times[k] = std::isfinite(f.time) ? f.time : dt > 0 ? double(f.step) * dt : kNaN;
+  }
 
   // g(r) average: frames from --average-from, or the last half.
-  std::size_t avg_first = frames.size() / 2;
+  const std::size_t nf = in.frames.size();
+  in.average_first = nf / 2;
   if (std::isfinite(o.average_from)) {
-    avg_first = frames.size();
-    for (std::size_t k = 0; k < frames.size(); ++k)
-      if (std::isfinite(times[k]) && times[k] >= o.average_from) { avg_first = k; break; }
-    if (avg_first == frames.size())
+    in.average_first = nf;
+    for (std::size_t k = 0; k < nf; ++k)
+      if (std::isfinite(in.times[k]) && in.times[k] >= o.average_from) { in.average_first = k; break; }
+    if (in.average_first == nf)
       throw AnalyzeError("--average-from " + std::to_string(o.average_from) + ": no frame at or after that time");
   }
+  return in;
+}
 
-  // 2. Per frame.
-  std::vector<Row> rows;
-  StroboscopicMSD msd(Lx);
-  std::size_t msd_frames = 0;
-  PairCorrelation g_mean, g_final;
-  std::vector<double> spectrum_t;
-  std::vector<std::vector<double>> spectra;
-  ClusterStats clusters_final;
-  Interface interface_final;
-  const double t_first = times[0];
-  for (std::size_t k = 0; k < frames.size(); ++k) {
-    const DiscState& d = frames[k].discs;
-    const double t = times[k];
-    Row r(kAnalysisColumns.size());
-    std::size_t c = 0;
-    auto num = [&](double v) { r[c++].v = v; };
-    auto txt = [&](const std::string& s) { r[c++].text = s; };
-    num(t);
-    num(double(frames[k].step));
+// Fills a row of analysis.csv cell by cell, in the order of kAnalysisColumns.
+struct RowWriter {
+  Row row = Row(kAnalysisColumns.size());
+  std::size_t c = 0;
+  void num(double v) { row[c++].v = v; }
+  void txt(const std::string& s) { row[c++].text = s; }
+};
+
+// order .. orientation.
+void order_and_stripes(const DiscState& d, const Loaded& in, std::size_t nb, RowWriter& r) {
+  const Segregation seg = segregation_order(d, in.Lx, in.Ly);
+  r.num(seg.order);
+  r.num(seg.like);
+  r.num(seg.like_shuffled);
+  const StructureFactor sf = big_structure_factor(d, in.Lx, in.Ly);
+  const StripePattern sp = stripe_pattern(sf, in.Lx);
+  r.num(nb ? double(sp.m_star) : kNaN);
+  r.num(nb ? sp.wavelength : kNaN);
+  r.num(nb ? sp.Sx_peak : kNaN);
+  r.num(nb ? double(sp.my_star) : kNaN);
+  r.num(nb ? sp.Sy_peak : kNaN);
+  r.txt(to_string(sp.orientation));
+}
+
+// psi6_global .. structure; frame k's g(r) into the average and the final one.
+void local_structure(const AnalyzeOptions& o, const Loaded& in, std::size_t k, std::size_t nb, RowWriter& r,
+                     Measured& m) {
+  const DiscState& d = in.frames[k].discs;
+  const BondOrder bo = big_bond_order(d, in.Lx, in.Ly, o.psi6_cutoff);
+  r.num(bo.global);
+  r.num(bo.local);
+  r.num(bo.mean_neighbours);
+  PairCorrelation g;
+  StructureTest st;
+  if (nb > 0) {
+    PairCorrelationOptions gopt;
+    gopt.bin_width = o.gr_bin;
+    gopt.r_max = o.gr_rmax;
+    try {
+      g = big_pair_correlation(d, in.Lx, in.Ly, gopt);
+    } catch (const std::invalid_argument& e) {
+      throw AnalyzeError(in.where.dump.string() + ": g(r): " + e.what());
+    }
+    st = classify_structure(g);
+    try {
+      if (k >= in.average_first) m.g_mean.add(g);
+    } catch (const std::invalid_argument&) {
+      throw AnalyzeError(in.where.dump.string() + ": frame " + std::to_string(k) +
+                         ": the big discs' mean diameter differs from the earlier frames' (g(r) bins in D_b)");
+    }
+    if (k + 1 == in.frames.size()) m.g_final = g;
+  }
+  r.num(nb ? st.first.r : kNaN);
+  r.num(nb ? st.first.height : kNaN);
+  {
+    const std::size_t ks = nb ? std::size_t(std::sqrt(3.0) * g.D_b / g.bin_width) : 0;
+    r.num(nb && ks < g.g.size() ? g.g[ks] : kNaN);
+  }
+  r.num(st.sqrt3.height > 0 ? st.sqrt3.r : kNaN);
+  r.num(st.sqrt3.height > 0 ? st.sqrt3.height : kNaN);
+  r.num(st.sqrt3.height > 0 ? st.sqrt3_prominence : kNaN);
+  r.num(nb ? double(st.has_sqrt3_peak) : kNaN);
+  r.txt(to_string(st.phase));
+}
+
+// stroboscopic .. kT_small.
+void motion(const Loaded& in, std::size_t k, StroboscopicMSD& msd, RowWriter& r, Measured& m) {
+  const DiscState& d = in.frames[k].discs;
+  const bool strobe = is_stroboscopic(in.times[k], in.times[0], in.frequency);
+  if (strobe) {
+    msd.add(d);
+    ++m.msd_frames;
+  }
+  r.num(double(strobe));
+  const MSDValue mv = msd.value();
+  r.num(strobe ? mv.all : kNaN);
+  r.num(strobe ? mv.big : kNaN);
+  r.num(strobe ? mv.small : kNaN);
+  if (in.model) {
+    const auto kin = species_kinetics(d, *in.model);
+    r.num(kin[0].count ? kin[0].kT : kNaN);
+    r.num(kin[1].count ? kin[1].kT : kNaN);
+  } else {
+    r.num(kNaN);
+    r.num(kNaN);
+  }
+}
+
+// clusters .. interface_invalid_bins; the interface spectrum of frame k.
+void clusters_and_interface(const AnalyzeOptions& o, const Loaded& in, std::size_t k, RowWriter& r, Measured& m) {
+  const DiscState& d = in.frames[k].discs;
+  ClusterOptions copt;
+  copt.min_size = o.cluster_min;
+  const ClusterStats cs = like_species_clusters(d, in.Lx, in.Ly, copt);
+  r.num(double(cs.shaped));
+  r.num(cs.mean_elongation);
+  r.num(cs.cos2theta);
+  r.num(cs.anisotropy_x);
+  r.num(double(cs.wrapping));
+  InterfaceOptions iopt;
+  iopt.bin_width = o.interface_bin;
+  const Interface itf = layer_interface(d, in.Lx, in.Ly, iopt);
+  r.num(itf.mean);
+  r.num(itf.width);
+  r.num(std::isfinite(itf.strongest_amplitude) ? double(itf.m_strongest) : kNaN);
+  r.num(itf.strongest_amplitude);
+  r.num(double(itf.invalid));
+  if (std::isfinite(in.times[k])) {
+    m.spectrum_t.push_back(in.times[k]);
+    m.spectra.push_back(itf.amplitude);
+  }
+  if (k + 1 == in.frames.size()) {
+    m.clusters_final = cs;
+    m.interface_final = itf;
+  }
+}
+
+// Every frame's row, and what the outputs take from the frames.
+Measured measure(const AnalyzeOptions& o, const Loaded& in) {
+  Measured m;
+  StroboscopicMSD msd(in.Lx);
+  for (std::size_t k = 0; k < in.frames.size(); ++k) {
+    const DiscState& d = in.frames[k].discs;
+    RowWriter r;
+    r.num(in.times[k]);
+    r.num(double(in.frames[k].step));
     std::size_t nb = 0;
     for (auto s : d.species) nb += s == 0;
-    num(double(nb));
-    num(double(n - nb));
-    const Segregation seg = segregation_order(d, Lx, Ly);
-    num(seg.order);
-    num(seg.like);
-    num(seg.like_shuffled);
-    const StructureFactor sf = big_structure_factor(d, Lx, Ly);
-    const StripePattern sp = stripe_pattern(sf, Lx);
-    num(nb ? double(sp.m_star) : kNaN);
-    num(nb ? sp.wavelength : kNaN);
-    num(nb ? sp.Sx_peak : kNaN);
-    num(nb ? double(sp.my_star) : kNaN);
-    num(nb ? sp.Sy_peak : kNaN);
-    txt(to_string(sp.orientation));
-    const BondOrder bo = big_bond_order(d, Lx, Ly, o.psi6_cutoff);
-    num(bo.global);
-    num(bo.local);
-    num(bo.mean_neighbours);
-    PairCorrelation g;
-    StructureTest st;
-    if (nb > 0) {
-      try {
-        g = big_pair_correlation(d, Lx, Ly, gopt);
-      } catch (const std::invalid_argument& e) {
-        throw AnalyzeError(in.dump.string() + ": g(r): " + e.what());
-      }
-      st = classify_structure(g);
-      try {
-        if (k >= avg_first) g_mean.add(g);
-      } catch (const std::invalid_argument&) {
-        throw AnalyzeError(in.dump.string() + ": frame " + std::to_string(k) +
-                           ": the big discs' mean diameter differs from the earlier frames' (g(r) bins in D_b)");
-      }
-      if (k + 1 == frames.size()) g_final = g;
-    }
-    num(nb ? st.first.r : kNaN);
-    num(nb ? st.first.height : kNaN);
-    {
-      const std::size_t ks = nb ? std::size_t(std::sqrt(3.0) * g.D_b / g.bin_width) : 0;
-      num(nb && ks < g.g.size() ? g.g[ks] : kNaN);
-    }
-    num(st.sqrt3.height > 0 ? st.sqrt3.r : kNaN);
-    num(st.sqrt3.height > 0 ? st.sqrt3.height : kNaN);
-    num(st.sqrt3.height > 0 ? st.sqrt3_prominence : kNaN);
-    num(nb ? double(st.has_sqrt3_peak) : kNaN);
-    txt(to_string(st.phase));
-    // Stroboscopic MSD.
-    const bool strobe = is_stroboscopic(t, t_first, frequency);
-    if (strobe) {
-      msd.add(d);
-      ++msd_frames;
-    }
-    num(double(strobe));
-    const MSDValue mv = msd.value();
-    num(strobe ? mv.all : kNaN);
-    num(strobe ? mv.big : kNaN);
-    num(strobe ? mv.small : kNaN);
-    if (model) {
-      const auto kin = species_kinetics(d, *model);
-      num(kin[0].count ? kin[0].kT : kNaN);
-      num(kin[1].count ? kin[1].kT : kNaN);
-    } else {
-      num(kNaN);
-      num(kNaN);
-    }
-    const ClusterStats cs = like_species_clusters(d, Lx, Ly, copt);
-    num(double(cs.shaped));
-    num(cs.mean_elongation);
-    num(cs.cos2theta);
-    num(cs.anisotropy_x);
-    num(double(cs.wrapping));
-    const Interface itf = layer_interface(d, Lx, Ly, iopt);
-    num(itf.mean);
-    num(itf.width);
-    num(std::isfinite(itf.strongest_amplitude) ? double(itf.m_strongest) : kNaN);
-    num(itf.strongest_amplitude);
-    num(double(itf.invalid));
-    if (std::isfinite(t)) {
-      spectrum_t.push_back(t);
-      spectra.push_back(itf.amplitude);
-    }
-    if (k + 1 == frames.size()) {
-      clusters_final = cs;
-      interface_final = itf;
-    }
-    rows.push_back(std::move(r));
+    r.num(double(nb));
+    r.num(double(in.discs - nb));
+    order_and_stripes(d, in, nb, r);
+    local_structure(o, in, k, nb, r, m);
+    motion(in, k, msd, r, m);
+    clusters_and_interface(o, in, k, r, m);
+    m.rows.push_back(std::move(r.row));
   }
+  return m;
+}
 
-  // 3. Outputs.
-  std::error_code ec;
-  fs::create_directories(out.csv.parent_path().empty() ? fs::path(".") : out.csv.parent_path(), ec);
-  if (ec) throw std::runtime_error(out.csv.parent_path().string() + ": cannot create the folder: " + ec.message());
-  {
-    std::ofstream f(out.csv);
-    if (!f) throw std::runtime_error(out.csv.string() + ": cannot write");
-    for (std::size_t c = 0; c < kAnalysisColumns.size(); ++c) f << (c ? "," : "") << kAnalysisColumns[c];
-    f << "\n";
-    for (const Row& r : rows) {
-      for (std::size_t c = 0; c < r.size(); ++c) f << (c ? "," : "") << csv_cell(r[c]);
-      f << "\n";
-    }
-    if (!f) throw std::runtime_error(out.csv.string() + ": write failed");
-  }
-  {
-    std::ofstream f(out.g_r);
-    if (!f) throw std::runtime_error(out.g_r.string() + ": cannot write");
-    f << "r_over_D,r_cm,g_mean,g_mean_error,g_final,g_final_error\n";
-    for (std::size_t k = 0; k < g_final.r.size(); ++k) {
-      char buf[256];
-      std::snprintf(buf, sizeof buf, "%.6g,%.9g,%.9g,%.9g,%.9g,%.9g\n", g_final.r[k] / g_final.D_b,
-                    g_final.r[k], g_mean.g[k], g_mean.g_error[k], g_final.g[k], g_final.g_error[k]);
-      f << buf;
-    }
-    if (!f) throw std::runtime_error(out.g_r.string() + ": write failed");
-  }
-  {
-    // The interface spectrum of every frame, |h_m| (cm) for m = 1..m_max:
-    // the Fig. 4 scene's modulation growing (one row per frame).
-    std::ofstream f(out.spectrum);
-    if (!f) throw std::runtime_error(out.spectrum.string() + ": cannot write");
-    const std::size_t modes = spectra.empty() ? 0 : spectra.front().size();
-    f << "t";
-    for (std::size_t m = 1; m <= modes; ++m) f << ",h" << m;
-    f << "\n";
-    for (std::size_t k = 0; k < spectra.size(); ++k) {
-      f << csv_cell(Cell{spectrum_t[k], {}});
-      for (double a : spectra[k]) f << "," << csv_cell(Cell{a, {}});
-      f << "\n";
-    }
-    if (!f) throw std::runtime_error(out.spectrum.string() + ": write failed");
-  }
-  nlohmann::json j;
-  j["input"] = o.input;
-  j["dump"] = in.dump.string();
-  j["scenario"] = in.scenario ? nlohmann::json(in.scenario->string()) : nlohmann::json();
-  j["frames"] = frames.size();
-  j["discs"] = n;
-  j["Lx"] = Lx;
-  j["Ly"] = Ly;
-  j["D_b"] = json_number(g_final.D_b);
-  j["drive_frequency"] = frequency;
-  j["msd"] = {{"frames_used", msd_frames},
-              {"rule", frequency > 0 ? "frames within " + exact_number(kStroboscopicTolerance) +
-                                         " periods of a whole number of periods after the first frame"
-                                   : std::string("no drive: every frame")},
-              {"from_time", json_number(t_first)}};
-  nlohmann::json fin;
-  for (std::size_t c = 0; c < kAnalysisColumns.size(); ++c) {
-    const Cell& cell = rows.back()[c];
-    fin[kAnalysisColumns[c]] = cell.text.empty() ? json_number(cell.v) : nlohmann::json(cell.text);
-  }
-  j["final"] = fin;
-  {
-    nlohmann::json g;
-    std::vector<double> rD, gm, ge, gf, gfe;
-    for (std::size_t k = 0; k < g_final.r.size(); ++k) {
-      rD.push_back(g_final.r[k] / g_final.D_b);
-      gm.push_back(g_mean.g[k]);
-      ge.push_back(g_mean.g_error[k]);
-      gf.push_back(g_final.g[k]);
-      gfe.push_back(g_final.g_error[k]);
-    }
-    auto arr = [](const std::vector<double>& v) {
-      nlohmann::json a = nlohmann::json::array();
-      for (double x : v) a.push_back(json_number(x));
-      return a;
-    };
-    g["bin_width_over_D"] = o.gr_bin;
-    g["average_frames"] = g_mean.frames;
-    g["average_from_time"] = avg_first < times.size() ? json_number(times[avg_first]) : nlohmann::json();
-    g["r_over_D"] = arr(rD);
-    g["g_mean"] = arr(gm);
-    g["g_mean_error"] = arr(ge);
-    g["g_final"] = arr(gf);
-    g["g_final_error"] = arr(gfe);
-    g["classification"] = g_mean.frames ? json_structure(classify_structure(g_mean)) : nlohmann::json();
-    g["final_classification"] = g_final.frames ? json_structure(classify_structure(g_final)) : nlohmann::json();
-    j["g_r"] = g;
-  }
-  {
-    const GrowthFit gf = spectra.empty() ? GrowthFit{} : fastest_growing_mode(spectrum_t, spectra, o.growth_from, o.growth_to);
-    j["interface_growth"] = {
-        {"m", gf.m},
-        {"wavelength", gf.m > 0 ? json_number(Lx / gf.m) : nlohmann::json()},
-        {"rate", gf.m > 0 ? json_number(gf.rate) : nlohmann::json()},
-        {"rate_error", gf.m > 0 ? json_number(gf.rate_error) : nlohmann::json()},
-        {"points", gf.points},
-        {"window", {json_number(o.growth_from), json_number(o.growth_to)}},
-        {"final_spectrum", [&] {
-           nlohmann::json a = nlohmann::json::array();
-           for (double v : interface_final.amplitude) a.push_back(json_number(v));
-           return a;
-         }()},
-        {"big_below", interface_final.big_below}};
-  }
-  {
-    nlohmann::json a = nlohmann::json::array();
-    for (std::size_t k = 0; k < std::min<std::size_t>(10, clusters_final.clusters.size()); ++k) {
-      const ClusterShape& c = clusters_final.clusters[k];
-      a.push_back({{"size", c.size}, {"cx", c.cx}, {"cy", c.cy}, {"elongation", json_number(c.elongation)},
-                   {"angle_deg", c.angle}, {"wraps", c.wraps}});
-    }
-    j["clusters_final_largest"] = a;
-  }
-  j["conventions"] = {
-      {"order", "big discs' like-neighbour fraction (contact distance x 1.2) against shuffled labels: mixed 0, segregated 1"},
-      {"m_star", "argmax_m S_x(m) of the big discs, k = 2 pi m / Lx: stripe pairs; wavelength Lx / m_star"},
-      {"orientation", "perpendicular: S_x peak > S_y peak (wall cosine modes) and >= max(20, 0.05 N_b); parallel: the reverse"},
-      {"g_r", "big discs, minimum image in x, clipped-annulus wall correction on the band [D_b/2, Ly - D_b/2]"},
-      {"structure", "crystal: split second peak (sqrt(3) D and ~2 D) on the 1-2-1 smoothed g; liquid: first peak only; none: no first peak"},
-      {"psi6", "big neighbours closer than psi6_cutoff (D_i + D_j)/2; global |<psi6>|, local <|psi6|>"},
-      {"msd", "stroboscopic frames, x unwrapped by minimum image between them, from the first frame, no centre-of-mass correction"},
-      {"clusters", "big-disc clusters (contact x 1.2) of >= cluster_min discs, area gyration tensor; elongation sqrt(l1/l2), size-weighted"},
-      {"interface", "per ~1 cm bin, the step in y best separating the species; |h_m| = 2/n |sum (h - <h>) e^(-2 pi i m x / Lx)|"},
-      {"growth", "fit of ln|h_m|(t) over the window; fastest of the modes above 3x the median final amplitude"}};
-  j["options"] = {{"gr_bin", o.gr_bin}, {"gr_rmax", o.gr_rmax}, {"psi6_cutoff", o.psi6_cutoff},
-                  {"interface_bin", o.interface_bin}, {"cluster_min", o.cluster_min}};
-  {
-    std::ofstream f(out.json);
-    if (!f) throw std::runtime_error(out.json.string() + ": cannot write");
-    f << j.dump(2) << "\n";
-    if (!f) throw std::runtime_error(out.json.string() + ": write failed");
-  }
+}  // namespace
+
+AnalyzeResult analyze(const AnalyzeOptions& o) {
+  const Loaded in = load(o);
+  const OutputPaths out = output_paths(o, in.where);
+  const Measured m = measure(o, in);
+  write_tables(out, m);
+  write_json(out.json, analysis_json(o, in, m));
   AnalyzeResult res;
   res.csv = out.csv.string();
   res.json = out.json.string();
   res.g_r = out.g_r.string();
   res.spectrum = out.spectrum.string();
-  res.frames = frames.size();
-  res.msd_frames = msd_frames;
+  res.frames = in.frames.size();
+  res.msd_frames = m.msd_frames;
   return res;
 }
 
