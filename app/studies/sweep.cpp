@@ -262,84 +262,94 @@ void write_montage(const fs::path& file, const std::vector<Axis>& axes, const st
   write_png(file.string(), img);
 }
 
-}  // namespace
-
-int sweep_command(const SweepOptions& o, const std::string& self_exe) {
-  using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
-  const fs::path out = o.out.empty() ? fs::path("runs") / ("sweep_" + fs::path(o.scenario).stem().string())
-                                     : fs::path(o.out);
+// The sweep checked before anything runs: its grid, its points and what
+// identifies it in sweep.json. Throws ScenarioError for bad input.
+struct Plan {
+  fs::path out;
   std::vector<Axis> axes;
   std::vector<Point> pts;
   nlohmann::ordered_json identity;
-  try {
-    if (o.grid.empty()) throw ScenarioError("--grid: at least one axis key=v1,v2,... is needed");
-    for (const auto& g : o.grid) axes.push_back(parse_axis(g));
-    pts = make_points(axes);
-    // Every point is checked before anything runs. A point whose values are
-    // valid one by one but not together (an area fraction that cannot be
-    // packed, say) is reported and left out; if every point is refused, so
-    // is the sweep. A value wrong on its own (a typo) stops the sweep.
-    std::size_t accepted = 0;
-    std::string first_error;
-    for (Point& p : pts) {
-      std::vector<std::string> ov = o.overrides;
-      ov.insert(ov.end(), p.sets.begin(), p.sets.end());
-      try {
-        (void)load_scenario(o.scenario, ov);
-        ++accepted;
-      } catch (const ScenarioCombinationError& e) {
-        p.refused = e.what();
-        if (first_error.empty()) first_error = "sweep point " + p.name + ": " + e.what();
-      }
+};
+
+Plan plan_sweep(const SweepOptions& o) {
+  Plan plan;
+  plan.out = o.out.empty() ? fs::path("runs") / ("sweep_" + fs::path(o.scenario).stem().string()) : fs::path(o.out);
+  const fs::path& out = plan.out;
+  if (o.grid.empty()) throw ScenarioError("--grid: at least one axis key=v1,v2,... is needed");
+  for (const auto& g : o.grid) plan.axes.push_back(parse_axis(g));
+  plan.pts = make_points(plan.axes);
+  // Every point is checked before anything runs. A point whose values are
+  // valid one by one but not together (an area fraction that cannot be
+  // packed, say) is reported and left out; if every point is refused, so
+  // is the sweep. A value wrong on its own (a typo) stops the sweep.
+  std::size_t accepted = 0;
+  std::string first_error;
+  for (Point& p : plan.pts) {
+    std::vector<std::string> ov = o.overrides;
+    ov.insert(ov.end(), p.sets.begin(), p.sets.end());
+    try {
+      (void)load_scenario(o.scenario, ov);
+      ++accepted;
+    } catch (const ScenarioCombinationError& e) {
+      p.refused = e.what();
+      if (first_error.empty()) first_error = "sweep point " + p.name + ": " + e.what();
     }
-    if (accepted == 0) throw ScenarioError(first_error + " (and every other point is refused too)");
-    for (const Point& p : pts)
-      if (!p.refused.empty()) std::cerr << "warning: sweep point " << p.name << " is refused: " << p.refused << "\n";
-    std::ifstream sf(o.scenario);
-    std::stringstream text;
-    text << sf.rdbuf();
-    identity["scenario"] = o.scenario;
-    identity["scenario_text"] = text.str();
-    identity["set"] = o.overrides;
-    identity["grid"] = o.grid;
-    identity["video"] = o.video;
-    if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out))) {
-      std::ifstream f(out / "sweep.json");
-      nlohmann::json old;
-      try {
-        old = nlohmann::json::parse(f);
-      } catch (const std::exception&) {
-        throw ScenarioError("--out " + out.string() + ": not empty and holds no sweep.json of a sweep; choose another folder");
-      }
-      if (old.value("identity", nlohmann::json()) != nlohmann::json(identity))
-        throw ScenarioError("--out " + out.string() +
-                            ": holds another sweep (scenario, its text, --set, --grid or --video differ); "
-                            "choose another folder");
-    }
-  } catch (const ScenarioError& e) {
-    std::cerr << "error: " << e.what() << "\n";
-    return kExitBadInput;
   }
+  if (accepted == 0) throw ScenarioError(first_error + " (and every other point is refused too)");
+  for (const Point& p : plan.pts)
+    if (!p.refused.empty()) std::cerr << "warning: sweep point " << p.name << " is refused: " << p.refused << "\n";
+  std::ifstream sf(o.scenario);
+  std::stringstream text;
+  text << sf.rdbuf();
+  plan.identity["scenario"] = o.scenario;
+  plan.identity["scenario_text"] = text.str();
+  plan.identity["set"] = o.overrides;
+  plan.identity["grid"] = o.grid;
+  plan.identity["video"] = o.video;
+  if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out))) {
+    std::ifstream f(out / "sweep.json");
+    nlohmann::json old;
+    try {
+      old = nlohmann::json::parse(f);
+    } catch (const std::exception&) {
+      throw ScenarioError("--out " + out.string() + ": not empty and holds no sweep.json of a sweep; choose another folder");
+    }
+    if (old.value("identity", nlohmann::json()) != nlohmann::json(plan.identity))
+      throw ScenarioError("--out " + out.string() +
+                          ": holds another sweep (scenario, its text, --set, --grid or --video differ); "
+                          "choose another folder");
+  }
+  return plan;
+}
+
+// sweep.json: the identity and each point's status, written atomically.
+void write_sweep_state(const Plan& plan, const std::vector<std::string>& status) {
+  nlohmann::ordered_json j;
+  j["identity"] = plan.identity;
+  j["points"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < plan.pts.size(); ++i)
+    j["points"].push_back({{"name", plan.pts[i].name}, {"set", plan.pts[i].sets}, {"status", status[i]},
+                           {"refused", plan.pts[i].refused}});
+  const fs::path tmp = plan.out / "sweep.json.tmp";
+  std::ofstream(tmp) << j.dump(2) << "\n";
+  fs::rename(tmp, plan.out / "sweep.json");
+}
+
+// Runs every point not completed yet, `--jobs` at once, as `trayseg run`
+// processes of self_exe. False when a run cannot be started.
+bool run_points(const SweepOptions& o, const Plan& plan, const std::string& self_exe) {
+  using clock = std::chrono::steady_clock;
+  const auto t0 = clock::now();
+  const fs::path& out = plan.out;
+  const std::vector<Point>& pts = plan.pts;
   fs::create_directories(out / "logs");
-  auto write_state = [&](const std::vector<std::string>& status) {
-    nlohmann::ordered_json j;
-    j["identity"] = identity;
-    j["points"] = nlohmann::json::array();
-    for (std::size_t i = 0; i < pts.size(); ++i)
-      j["points"].push_back({{"name", pts[i].name}, {"set", pts[i].sets}, {"status", status[i]},
-                             {"refused", pts[i].refused}});
-    const fs::path tmp = out / "sweep.json.tmp";
-    std::ofstream(tmp) << j.dump(2) << "\n";
-    fs::rename(tmp, out / "sweep.json");
-  };
   std::vector<std::string> status(pts.size());
   std::vector<std::size_t> todo;
   for (std::size_t i = 0; i < pts.size(); ++i) {
     status[i] = pts[i].refused.empty() ? point_status(out / pts[i].name) : "refused";
     if (status[i] != "completed" && status[i] != "refused") todo.push_back(i);
   }
-  write_state(status);
+  write_sweep_state(plan, status);
   if (o.progress)
     std::fprintf(stderr, "sweep: %zu points, %zu to run, %zu already completed, %zu refused\n", pts.size(),
                  todo.size(), std::size_t(std::count(status.begin(), status.end(), "completed")),
@@ -358,12 +368,12 @@ int sweep_command(const SweepOptions& o, const std::string& self_exe) {
       const pid_t pid = spawn_run(self_exe, args, out / "logs" / (pts[i].name + ".log"));
       if (pid < 0) {
         std::cerr << "error: cannot start " << self_exe << "\n";
-        return kExitFailure;
+        return false;
       }
       running[pid] = i;
       status[i] = "running";
     }
-    write_state(status);
+    write_sweep_state(plan, status);
     int ws = 0;
     const pid_t pid = waitpid(-1, &ws, 0);
     if (pid < 0) break;
@@ -379,8 +389,43 @@ int sweep_command(const SweepOptions& o, const std::string& self_exe) {
                    status[i].c_str(), WIFEXITED(ws) ? WEXITSTATUS(ws) : -1, finished, todo.size(),
                    std::chrono::duration<double>(clock::now() - t0).count());
   }
-  write_state(status);
+  write_sweep_state(plan, status);
+  return true;
+}
 
+void write_phase_diagram(const fs::path& file, const std::vector<Axis>& axes, const std::vector<Point>& pts,
+                         const std::vector<Classified>& res) {
+  std::ofstream csv(file);
+  csv << "point";
+  for (const auto& a : axes) csv << "," << a.key;
+  csv << ",status,class,order,m_star,Sx_peak,Sy_peak,S_threshold,orientation,structure,sqrt3_peak,psi6_local,"
+         "msd_over_Db2,t_end,wall_time\n";
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    const Classified& c = res[i];
+    csv << pts[i].name;
+    for (std::size_t k = 0; k < axes.size(); ++k) csv << "," << axes[k].values[pts[i].index[k]];
+    char buf[256];
+    std::snprintf(buf, sizeof buf, ",%s,%s,%.4g,%d,%.4g,%.4g,%.4g,%s,%s,%.4g,%.4g,%.4g,%.6g,%.4g\n",
+                  c.status.c_str(), c.cls.c_str(), c.order, c.m_star, c.Sx, c.Sy, c.S_threshold,
+                  c.orientation.c_str(), c.structure.c_str(), c.sqrt3, c.psi6, c.msd, c.t_end, c.wall);
+    csv << buf;
+  }
+}
+
+}  // namespace
+
+int sweep_command(const SweepOptions& o, const std::string& self_exe) {
+  Plan plan;
+  try {
+    plan = plan_sweep(o);
+  } catch (const ScenarioError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  if (!run_points(o, plan, self_exe)) return kExitFailure;
+  const fs::path& out = plan.out;
+  const std::vector<Axis>& axes = plan.axes;
+  const std::vector<Point>& pts = plan.pts;
   std::vector<Classified> res(pts.size());
   for (std::size_t i = 0; i < pts.size(); ++i) {
     try {
@@ -390,23 +435,7 @@ int sweep_command(const SweepOptions& o, const std::string& self_exe) {
       res[i].status = std::string("unreadable: ") + e.what();
     }
   }
-  {
-    std::ofstream csv(out / "phase_diagram.csv");
-    csv << "point";
-    for (const auto& a : axes) csv << "," << a.key;
-    csv << ",status,class,order,m_star,Sx_peak,Sy_peak,S_threshold,orientation,structure,sqrt3_peak,psi6_local,"
-           "msd_over_Db2,t_end,wall_time\n";
-    for (std::size_t i = 0; i < pts.size(); ++i) {
-      const Classified& c = res[i];
-      csv << pts[i].name;
-      for (std::size_t k = 0; k < axes.size(); ++k) csv << "," << axes[k].values[pts[i].index[k]];
-      char buf[256];
-      std::snprintf(buf, sizeof buf, ",%s,%s,%.4g,%d,%.4g,%.4g,%.4g,%s,%s,%.4g,%.4g,%.4g,%.6g,%.4g\n",
-                    c.status.c_str(), c.cls.c_str(), c.order, c.m_star, c.Sx, c.Sy, c.S_threshold,
-                    c.orientation.c_str(), c.structure.c_str(), c.sqrt3, c.psi6, c.msd, c.t_end, c.wall);
-      csv << buf;
-    }
-  }
+  write_phase_diagram(out / "phase_diagram.csv", axes, pts, res);
   if (axes.size() <= 2) write_montage(out / "phase_diagram.png", axes, pts, res);
   const auto seed_axis = std::find_if(axes.begin(), axes.end(), [](const Axis& a) { return a.key == "run.seed"; });
   const bool ensemble = seed_axis != axes.end() && seed_axis->values.size() >= 2;
