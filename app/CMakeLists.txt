@@ -1,6 +1,21 @@
 # Scenario and run-folder files (io/), initial states (setup/), the run
 # driver (driver/), the studies (studies/) and the command line (cli/).
 add_library(trayseg_app STATIC
+  cli/accuracy.cpp
+  cli/analyze.cpp
+  cli/bench.cpp
+  cli/commands.cpp
+  cli/compare.cpp
+  cli/depletion.cpp
+  cli/export_lammps.cpp
+  cli/option_checks.cpp
+  cli/parse.cpp
+  cli/render.cpp
+  cli/resume.cpp
+  cli/run.cpp
+  cli/stability.cpp
+  cli/sweep.cpp
+  cli/version.cpp
   driver/backend_factory.cpp
   driver/guard.cpp
   driver/run.cpp
@@ -23,6 +38,7 @@ add_library(trayseg_app STATIC
   studies/accuracy_report.cpp
   studies/accuracy_statistical.cpp
   studies/analyze.cpp
+  studies/analyze_output.cpp
   studies/bench.cpp
   studies/compare.cpp
   studies/compare_lanes.cpp

@@ -10,14 +10,15 @@ add_executable(trayseg_tests
   test_render.cpp
   test_compare.cpp
   test_analysis.cpp
-  test_scenes.cpp
   test_depletion.cpp
+  test_sweep.cpp
   test_stability.cpp
   test_checkpoint.cpp
   test_reliability.cpp
   test_lammps.cpp
   test_accuracy.cpp
   test_driver.cpp
+  test_cli.cpp
 )
 target_link_libraries(trayseg_tests PRIVATE trayseg_app GTest::gtest_main)
 target_compile_definitions(trayseg_tests PRIVATE

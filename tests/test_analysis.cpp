@@ -20,6 +20,7 @@
 #include <random>
 #include <sstream>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace trayseg::test {
 namespace {
@@ -791,6 +792,27 @@ TEST(StroboscopicMSD, UniformDriftGivesVTKSquared) {
   EXPECT_THROW(msd.add(d), std::invalid_argument);
 }
 
+// Stroboscopic frames: dump frames 0.499998 s apart (0.5 s at dt = 6e-6,
+// 83333 steps) at 12 Hz are 2.4e-5 periods short of whole periods each, and
+// are taken for 120 frames (60 s); frames a quarter period off are not.
+TEST(StroboscopicFrames, FramesOnWholeStepsNearWholePeriodsAreTaken) {
+  std::vector<double> t;
+  for (int k = 0; k <= 120; ++k) t.push_back(k * 83333 * 6e-6);
+  EXPECT_EQ(stroboscopic_frames(t, 12.0).size(), t.size());
+  EXPECT_TRUE(is_stroboscopic(0.499998, 0.0, 12.0));
+  EXPECT_FALSE(is_stroboscopic(0.5 + 0.25 / 12, 0.0, 12.0));          // a quarter period off
+  EXPECT_FALSE(is_stroboscopic(0.5 + 0.021 / 12, 0.0, 12.0));         // just beyond 0.02 periods
+  EXPECT_TRUE(is_stroboscopic(0.5 + 0.019 / 12, 0.0, 12.0));
+  EXPECT_TRUE(is_stroboscopic(1.0 + 0.25 / 12, 0.25 / 12, 12.0));     // from t_ref, not from 0
+  // Every frame without a drive; none of unknown time with one.
+  EXPECT_TRUE(is_stroboscopic(0.123, 0.0, 0.0));
+  EXPECT_FALSE(is_stroboscopic(std::nan(""), 0.0, 12.0));
+  // A quarter-period dump interval: every fourth frame.
+  std::vector<double> q;
+  for (int k = 0; k < 9; ++k) q.push_back(k * 0.25 / 12);
+  EXPECT_EQ(stroboscopic_frames(q, 12.0), (std::vector<std::size_t>{0, 4, 8}));
+}
+
 // live_measures ----------------------------------------------------------------
 
 TEST(LiveMeasures, ColumnsAreTheMeasures) {
@@ -815,6 +837,12 @@ TEST(LiveMeasures, ColumnsAreTheMeasures) {
 // trayseg analyze -------------------------------------------------------------
 
 namespace fs = std::filesystem;
+
+// A path in the temporary folder, unique to this process (test runs of
+// other build folders may share the machine).
+fs::path temp_path(const std::string& name) {
+  return fs::temp_directory_path() / (std::to_string(::getpid()) + "_" + name);
+}
 
 int analyze_cli(const std::string& args) {
   const int rc = std::system((std::string(TRAYSEG_BINARY) + " " + args + " 2>/dev/null").c_str());
@@ -844,7 +872,7 @@ std::size_t column(const std::string& name) {
 }
 
 TEST(AnalyzeCli, RunFolderAndDumpFileGiveEveryColumn) {
-  const fs::path run = fs::temp_directory_path() / "trayseg_analyze_run";
+  const fs::path run = temp_path("trayseg_analyze_run");
   fs::remove_all(run);
   // 0.25 s of the stripes scene, a frame every drive period (1/12 s).
   ASSERT_EQ(analyze_cli("run " + std::string(TRAYSEG_SOURCE_DIR) +
@@ -905,7 +933,7 @@ TEST(AnalyzeCli, RunFolderAndDumpFileGiveEveryColumn) {
 
   // The dump file alone: no scenario, so no masses (kT empty) and no drive
   // (every frame in the MSD); --out FILE.csv puts the others beside it.
-  const fs::path other = fs::temp_directory_path() / "trayseg_analyze_other";
+  const fs::path other = temp_path("trayseg_analyze_other");
   fs::remove_all(other);
   ASSERT_EQ(analyze_cli("analyze " + (run / "dump.lammpstrj").string() + " --out " + (other / "a.csv").string()), 0);
   const auto r2 = read_csv(other / "a.csv");
@@ -920,7 +948,7 @@ TEST(AnalyzeCli, RunFolderAndDumpFileGiveEveryColumn) {
 }
 
 TEST(AnalyzeCli, BadInputExitsTwoAndWritesNothing) {
-  const fs::path dir = fs::temp_directory_path() / "trayseg_analyze_bad";
+  const fs::path dir = temp_path("trayseg_analyze_bad");
   fs::remove_all(dir);
   fs::create_directories(dir / "empty");
   {
@@ -946,10 +974,38 @@ TEST(AnalyzeCli, BadInputExitsTwoAndWritesNothing) {
   fs::remove_all(dir);
 }
 
+// A scenario file given instead of a run folder: exit 2, nothing written, and
+// the message (its subject) says to run it first, with the command.
+TEST(AnalyzeCli, ScenarioFileIsRefusedWithTheRunCommand) {
+  const fs::path out = temp_path("trayseg_analyze_scenario_out");
+  fs::remove_all(out);
+  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
+  EXPECT_EQ(analyze_cli("analyze " + scen + " --out " + out.string()), 2);
+  EXPECT_FALSE(fs::exists(out));
+  // Also without the .toml name: the text reads as TOML.
+  const fs::path copy = temp_path("trayseg_analyze_scenario.cfg");
+  fs::copy_file(scen, copy, fs::copy_options::overwrite_existing);
+  for (const std::string& input : {scen, copy.string()}) {
+    AnalyzeOptions o;
+    o.input = input;
+    o.out = out.string();
+    try {
+      analyze(o);
+      ADD_FAILURE() << "no error for " << input;
+    } catch (const AnalyzeError& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find("scenario file"), std::string::npos) << m;
+      EXPECT_NE(m.find("trayseg run " + input), std::string::npos) << m;
+    }
+  }
+  EXPECT_FALSE(fs::exists(out));
+  fs::remove(copy);
+}
+
 TEST(AnalyzeCli, HandMadeStripesDumpGivesThreeStripes) {
   // A dump of the three-stripe state (two frames, 1 s apart), without a
   // scenario: m* = 3, wavelength 13.33 cm, perpendicular, order ~0.94.
-  const fs::path dir = fs::temp_directory_path() / "trayseg_analyze_stripes";
+  const fs::path dir = temp_path("trayseg_analyze_stripes");
   fs::remove_all(dir);
   fs::create_directories(dir);
   const DiscState d = stripes(3, 6, 0.95);

@@ -1,15 +1,11 @@
-// The scene commands: `trayseg depletion` (Fig. 2) and `trayseg sweep`
-// (Fig. 1), on small inputs, through the binary.
-#include "app/studies/depletion.hpp"
-#include "app/io/scenario.hpp"
-
+// `trayseg sweep` (Fig. 1's phase diagram), on small inputs, through the
+// binary: points, refusals, resuming, seed ensembles, the stroboscopic MSD.
 #include <gtest/gtest.h>
 
-#include <cmath>
-#include <nlohmann/json.hpp>
-
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -34,6 +30,7 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
+// Rows of cells; a line ending in ',' has an empty last cell.
 std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
   std::ifstream f(p);
   std::vector<std::vector<std::string>> rows;
@@ -41,9 +38,19 @@ std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
     std::vector<std::string> cells;
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
     rows.push_back(cells);
   }
   return rows;
+}
+
+// The cell of `row` in the column named `name` (header row 0).
+std::string cell(const std::vector<std::vector<std::string>>& rows, std::size_t row, const std::string& name) {
+  const auto& h = rows.at(0);
+  for (std::size_t k = 0; k < h.size(); ++k)
+    if (h[k] == name) return k < rows.at(row).size() ? rows[row][k] : std::string();
+  ADD_FAILURE() << "no column " << name;
+  return "";
 }
 
 // Two points, one refused (it cannot be packed); the sweep resumes without
@@ -56,9 +63,9 @@ TEST(Sweep, RunsPointsResumesAndRefusesAnotherSweep) {
   ASSERT_EQ(run_binary(common + " --grid species.small.area_fraction=0.1,0.9 --grid species.big.area_fraction=0.1"), 0);
   const auto rows = read_csv(out / "phase_diagram.csv");
   ASSERT_EQ(rows.size(), 3u);
-  EXPECT_EQ(rows[1][3], "completed");
-  EXPECT_EQ(rows[2][3], "refused");
-  const std::string cls = rows[1][4];
+  EXPECT_EQ(cell(rows, 1, "status"), "completed");
+  EXPECT_EQ(cell(rows, 2, "status"), "refused");
+  const std::string cls = cell(rows, 1, "class");
   EXPECT_TRUE(cls == "M" || cls == "LS" || cls == "CS" || cls == "G") << cls;
   EXPECT_TRUE(fs::exists(out / "phase_diagram.png"));
   const auto stamp = fs::last_write_time(out / "p000" / "summary.json");
@@ -85,22 +92,42 @@ TEST(Sweep, PoolsSeedsIntoAnEnsemblePerSetting) {
   ASSERT_EQ(points.size(), 7u);
   ASSERT_EQ(ens.size(), 3u);
   ASSERT_EQ(ens[0][0], "tray.frequency");
-  ASSERT_EQ(ens[0][3], "order_mean");
-  ASSERT_EQ(ens[0][5], "order_sem");
   for (std::size_t row = 1; row <= 2; ++row) {
-    const std::string freq = ens[row][0];
+    const std::string freq = cell(ens, row, "tray.frequency");
     std::vector<double> order;
     for (std::size_t p = 1; p < points.size(); ++p)
-      if (points[p][2] == freq) order.push_back(std::stod(points[p][5]));  // point, run.seed, tray.frequency, status, class, order
+      if (cell(points, p, "tray.frequency") == freq) order.push_back(std::stod(cell(points, p, "order")));
     ASSERT_EQ(order.size(), 3u) << freq;
-    EXPECT_EQ(ens[row][1], "3");
-    EXPECT_EQ(ens[row][2], "3");
+    EXPECT_EQ(cell(ens, row, "seeds"), "3");
+    EXPECT_EQ(cell(ens, row, "completed"), "3");
     const double mean = (order[0] + order[1] + order[2]) / 3;
     double ss = 0;
     for (double v : order) ss += (v - mean) * (v - mean);
     const double sem = std::sqrt(ss / 2) / std::sqrt(3.0);
-    EXPECT_NEAR(std::stod(ens[row][3]), mean, 1e-3) << freq;  // phase_diagram.csv rounds to 4 digits
-    EXPECT_NEAR(std::stod(ens[row][5]), sem, 1e-3) << freq;
+    EXPECT_NEAR(std::stod(cell(ens, row, "order_mean")), mean, 1e-3) << freq;  // phase_diagram.csv rounds to 4 digits
+    EXPECT_NEAR(std::stod(cell(ens, row, "order_sem")), sem, 1e-3) << freq;
+  }
+  fs::remove_all(out);
+}
+
+// The stroboscopic MSD (and with it the G class) at a time step that does
+// not divide the dump interval: at dt = 3e-5 the frames fall at 0.24999 s,
+// 0.49998 s (8333 steps apart) and the run's end, 0.50001 s (16667 steps),
+// up to 2.4e-4 periods of the 12 Hz drive off whole periods. Both points have an MSD; the rule of 1e-6 relative
+// that sweep had left it NaN at 3e-5 (a single frame, t = 0).
+TEST(Sweep, StroboscopicMsdAtATimeStepThatDoesNotDivideTheInterval) {
+  const fs::path out = fresh_dir("sweep_strobe");
+  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
+  ASSERT_EQ(run_binary("sweep " + scen + " --set run.duration=0.5 --set run.dump_interval=0.25 --window 0.5"
+                       " --jobs 2 --no-progress --grid run.dt=4e-5,3e-5 --out " + out.string()), 0);
+  const auto rows = read_csv(out / "phase_diagram.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  for (std::size_t row = 1; row <= 2; ++row) {
+    EXPECT_EQ(cell(rows, row, "status"), "completed");
+    const double msd = std::stod(cell(rows, row, "msd_over_Db2"));
+    std::printf("measured: run.dt=%s: msd over 0.5 s = %.4g D_b^2\n", cell(rows, row, "run.dt").c_str(), msd);
+    EXPECT_TRUE(std::isfinite(msd)) << "run.dt=" << cell(rows, row, "run.dt");
+    EXPECT_GT(msd, 0.0);
   }
   fs::remove_all(out);
 }
