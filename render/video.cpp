@@ -133,6 +133,10 @@ Count count_packets(const std::string& ffprobe, const fs::path& p) {
 
 }  // namespace
 
+long long video_frame_count(const std::string& path, const std::string& tools_dir) {
+  return count_packets(tools_dir.empty() ? "ffprobe" : (fs::path(tools_dir) / "ffprobe").string(), path).packets;
+}
+
 JoinResult join_video_parts(const std::vector<std::string>& parts, const std::string& target,
                             const std::string& tools_dir) {
   JoinResult r;

@@ -73,4 +73,9 @@ struct JoinResult {
 JoinResult join_video_parts(const std::vector<std::string>& parts, const std::string& target,
                             const std::string& tools_dir = "");
 
+// Frames of an mp4 as ffprobe counts them (packets, no decoding); -1 when
+// the file is no readable video or ffprobe is missing. ffprobe comes from
+// `tools_dir`, or from PATH when it is "".
+long long video_frame_count(const std::string& path, const std::string& tools_dir = "");
+
 }  // namespace trayseg

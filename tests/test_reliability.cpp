@@ -222,14 +222,17 @@ TEST(ReliabilityCli, SigintThenResumeEqualsAnUninterruptedRun) {
   EXPECT_GT(dump_a.size(), 100000u);
   EXPECT_TRUE(dump_a == read_file(dir / "B" / "dump.lammpstrj")) << "dump.lammpstrj differs";
   EXPECT_TRUE(read_file(dir / "A" / "series.csv") == read_file(dir / "B" / "series.csv")) << "series.csv differs";
-  const long part2 = video_frames(dir / "B" / "video_part2.mp4");
+  // The two parts are joined into one playable video.mp4 with the
+  // uninterrupted run's frames; video_part2.mp4 is gone.
+  const long joined = video_frames(dir / "B" / "video.mp4");
   const long whole = video_frames(dir / "A" / "video.mp4");
-  EXPECT_GE(part2, 1);
-  EXPECT_EQ(part1 + part2, whole);
-  ASSERT_TRUE(sr.contains("video_parts"));
-  EXPECT_EQ(sr["video_parts"].size(), 2u);
-  std::printf("measured: dump %zu bytes and series.csv equal byte for byte; video frames %ld + %ld = %ld\n",
-              dump_a.size(), part1, part2, whole);
+  EXPECT_GT(joined, part1);
+  EXPECT_EQ(joined, whole);
+  EXPECT_FALSE(fs::exists(dir / "B" / "video_part2.mp4"));
+  EXPECT_EQ(sr["video"]["file"], "video.mp4");
+  EXPECT_EQ(sr["video"]["frames"], whole);
+  std::printf("measured: dump %zu bytes and series.csv equal byte for byte; video frames %ld + %ld joined = %ld\n",
+              dump_a.size(), part1, joined - part1, whole);
   fs::remove_all(dir);
 }
 
@@ -309,7 +312,11 @@ TEST(ReliabilityCli, KilledRunResumesFromThePreviousCheckpoint) {
   EXPECT_EQ(summary(B)["status"], "completed");
   EXPECT_TRUE(read_file(dir / "A" / "dump.lammpstrj") == read_file(B / "dump.lammpstrj")) << "dump differs";
   EXPECT_TRUE(read_file(dir / "A" / "series.csv") == read_file(B / "series.csv")) << "series.csv differs";
+  // The killed part's video.mp4 was never closed (no index): the parts are
+  // kept, not joined, and the summary says so.
   EXPECT_GE(video_frames(B / "video_part2.mp4"), 1);
+  EXPECT_NE(summary(B)["video_note"].get<std::string>().find("kept, not joined"), std::string::npos)
+      << summary(B)["video_note"];
   fs::remove_all(dir);
 }
 

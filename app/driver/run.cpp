@@ -65,6 +65,8 @@ struct Outputs {
   std::string video_file;         // video.mp4, or video_part<k>.mp4 for resumed part k
   std::vector<VideoPart> videos;  // the earlier parts' videos
   nlohmann::ordered_json base;    // the summary's fixed fields
+  std::string joined;             // what became of a resumed run's video parts ("" = not joined yet)
+  std::uint64_t joined_frames = 0;  // frames of the joined video.mp4 (0 = not joined)
 };
 
 nlohmann::ordered_json summary_base(const Outputs& o, const std::string& status) {
@@ -112,6 +114,39 @@ void open_video(const Session& ss, const RenderOptions& ropt, Outputs& o) {
   } catch (const std::exception& e) {
     std::cerr << "warning: no video: " << e.what() << "\n";
   }
+}
+
+// A completed run that was resumed has a video per part: they are joined
+// into video.mp4 (without re-encoding) when each part holds exactly the
+// frames its checkpoint recorded (a part cut short by a kill holds more, or
+// is unreadable: then the parts are kept and the summary says why).
+void join_videos(const fs::path& out, Outputs& o) {
+  if (o.videos.size() < 2) return;
+  std::vector<std::string> files;
+  std::uint64_t frames = 0;
+  for (const VideoPart& v : o.videos) {
+    const std::string f = (out / v.file).string();
+    const long long have = video_frame_count(f);
+    if (have != (long long)v.frames) {
+      o.joined = "the parts are kept, not joined: " + v.file + " holds " +
+                 (have < 0 ? std::string("no readable video") : std::to_string(have) + " frames") + " where the run wrote " +
+                 std::to_string(v.frames) + " up to its checkpoint; render the whole dump with trayseg render";
+      std::cerr << "warning: " << o.joined << "\n";
+      return;
+    }
+    files.push_back(f);
+    frames += v.frames;
+  }
+  const JoinResult r = join_video_parts(files, (out / "video.mp4").string());
+  if (!r.ok) {
+    o.joined = r.message + "; render the whole dump with trayseg render";
+    std::cerr << "warning: " << o.joined << "\n";
+    return;
+  }
+  o.joined = "the parts were joined into video.mp4 (" + std::to_string(frames) + " frames)";
+  o.videos = {VideoPart{"video.mp4", o.videos.front().first_step, frames}};
+  o.video_file = "video.mp4";
+  o.joined_frames = frames;
 }
 
 // What the run loop ended with, for the summary and the closing lines.
@@ -194,15 +229,16 @@ void write_summary(const Session& ss, const Simulation& sim, Outputs& o, const V
   j["wall_seconds_per_simulated_second"] = t > 0 ? (prior_wall + e.wall) / t : 0.0;
   j["threads"] = sim.backend().threads();  // those used: Box2D steps on one
   if (!codec.empty())
-    j["video"] = {{"file", o.video_file}, {"codec", codec}, {"frames", video_frames},
+    j["video"] = {{"file", o.video_file}, {"codec", codec}, {"frames", o.joined_frames ? o.joined_frames : video_frames},
                   {"fps", s.video_fps}, {"speedup", s.video_speedup}};
   if (o.videos.size() > 1 || part > 1) {
     nlohmann::ordered_json parts = nlohmann::ordered_json::array();
     for (const VideoPart& v : o.videos)
       parts.push_back({{"file", v.file}, {"from_time", double(v.first_step) * dt}, {"frames", v.frames}});
     j["video_parts"] = parts;
-    j["video_note"] = "each resumed part of the run has its own video, starting at the checkpoint it continues "
-                      "from; join them with ffmpeg -f concat, or render the whole dump with trayseg render";
+    j["video_note"] = o.joined.empty() ? "each resumed part of the run has its own video, starting at the checkpoint "
+                                         "it continues from; they are joined into video.mp4 when the run completes"
+                                       : o.joined;
   }
   j["render_wall_time"] = prior_render + vw.render_seconds();
   j["seed"] = s.seed;
@@ -293,8 +329,10 @@ int execute(Session& ss) {
   o.video.close();
   if (!codec.empty()) o.videos.push_back(VideoPart{o.video_file, step0, video_frames});
   const bool completed = e.status == kExitOk && e.signal == 0;
-  if (completed)  // nothing left to resume
+  if (completed) {  // nothing left to resume
     for (const char* f : {kCheckpointFile, kCheckpointPrevFile}) fs::remove(ss.out / f);
+    join_videos(ss.out, o);
+  }
   try {
     write_summary(ss, sim, o, vw, e, step0, video_frames, codec);
   } catch (const std::exception& ex) {
