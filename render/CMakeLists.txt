@@ -1,5 +1,6 @@
 # All drawing: frames and mp4 video with OpenCV, plots with gnuplot.
 add_library(trayseg_render STATIC
+  compare_frames.cpp
   plot.cpp
   renderer.cpp
   video.cpp

@@ -2,8 +2,7 @@
 #include "app/driver/run_observers.hpp"
 #include "app/studies/compare_parts.hpp"
 #include "app/util/format.hpp"
-
-#include <opencv2/imgproc.hpp>
+#include "render/compare_frames.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -17,33 +16,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-const cv::Scalar kInk(30, 30, 30);
-
-// Box2D's discs as rings over a frame of the same layout.
-void draw_rings(cv::Mat& frame, const FrameLayout& L, const DiscState& s, const cv::Scalar& colour) {
-  constexpr int kShift = 8;
-  const double ppc = L.pixels_per_cm;
-  const int thick = std::max(1, int(std::lround(ppc / 16)));
-  for (std::size_t r = 0; r < L.rows.size(); ++r) {
-    const TrayRow& row = L.rows[r];
-    cv::Mat floor = frame(row.floor);
-    for (std::size_t i = 0; i < s.size(); ++i) {
-      const double rad = 0.5 * s.diameter[i];
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
-      const long k_lo = long(std::floor((row.x0 - rad - s.x[i]) / L.Lx));
-      const long k_hi = long(std::ceil((row.x1 + rad - s.x[i]) / L.Lx));
-      for (long k = k_lo; k <= k_hi; ++k) {
-        const double cx = s.x[i] + double(k) * L.Lx;
-        if (cx + rad <= row.x0 || cx - rad >= row.x1) continue;
-        const cv::Point2d p = L.to_pixel(r, cx, s.y[i]) - cv::Point2d(row.floor.x, row.floor.y);
-        const double rp = std::max(1.0, rad * ppc - 0.5 * thick);
-        cv::circle(floor, cv::Point(int(std::lround(p.x * 256)), int(std::lround(p.y * 256))),
-                   int(std::lround(rp * 256)), colour, thick, cv::LINE_AA, kShift);
-      }
-    }
-  }
-}
 
 }  // namespace
 
@@ -77,15 +49,7 @@ void CompareVideos::pair(double t, const Model& mr, const DiscState& ref, const 
   b.overlay_text = settings_text(b2d_label, mb, b2d);
   const cv::Mat fa = render_frame(ref, mr, t, a);
   const cv::Mat fb = render_frame(b2d, mb, t, b);
-  cv::Mat both;
-  if (stacked_) {
-    cv::vconcat(fa, fb, both);
-    cv::line(both, {0, fa.rows}, {both.cols - 1, fa.rows}, kInk, 2);
-  } else {
-    cv::hconcat(fa, fb, both);
-    cv::line(both, {fa.cols, 0}, {fa.cols, both.rows - 1}, kInk, 2);
-  }
-  video_.add(both);
+  video_.add(side_by_side(fa, fb, stacked_));
   render_seconds_ += seconds_since(r0);
 }
 
@@ -97,7 +61,7 @@ void CompareVideos::overlay(double t, const Model& m, const DiscState& ref, cons
                    format_number(pd.mean / Db, "%.3g") + " D_b, max " + format_number(pd.max / Db, "%.3g") +
                    " D_b";
   cv::Mat f = render_frame(ref, m, t, a);
-  draw_rings(f, layout_, b2d, kInk);
+  draw_rings(f, layout_, b2d, kCompareInk);
   overlay_.add(f);
   render_seconds_ += seconds_since(r0);
 }
