@@ -60,6 +60,22 @@ TEST(Scenario, ResolvedTomlReadsBackTheSame) {
   EXPECT_EQ(t.dt, 1e-5);
 }
 
+// Numbers in the resolved scenario are exact_number's shortest round trip
+// (app/util/format.hpp), in a form TOML reads as a float: "40.0", not "40".
+TEST(Scenario, ResolvedNumbersAreShortestExactTomlFloats) {
+  const Scenario s = parse_scenario(kBase, "ok.toml",
+                                    {"contact.kn=2e5", "tray.Lx=40", "run.dt=6e-6", "noise.Gamma=0.30000000000000004",
+                                     "species.big.mass=1e16", "species.small.mass=5e-324"});
+  const std::string toml = s.to_toml();
+  for (const char* line : {"\nkn = 2e5  #", "\nLx = 40.0  #", "\ndt = 6e-6  #", "\nGamma = 0.30000000000000004  #",
+                           "\nmass = 1e16  #", "\nmass = 5e-324  #"})
+    EXPECT_NE(toml.find(line), std::string::npos) << line << " not in\n" << toml;
+  const Scenario t = parse_scenario(toml, "resolved.toml", {});
+  EXPECT_EQ(t.kn, 2e5);
+  EXPECT_EQ(t.Gamma, 0.30000000000000004);
+  EXPECT_EQ(t.small.mass, 5e-324);
+}
+
 TEST(Scenario, SetOverridesWithTypes) {
   const Scenario s = parse_scenario(kBase, "ok.toml",
                                     {"run.backend=reference", "tray.amplitude=0", "species.small.count=10"});

@@ -1,5 +1,6 @@
 #include "app/io/scenario.hpp"
 
+#include "app/util/format.hpp"
 #include "physics/model/contact_law.hpp"
 
 #define TOML_EXCEPTIONS 1
@@ -173,27 +174,12 @@ std::string tidy_exponent(std::string s) {
   return s.substr(0, e + 1) + sign + s.substr(i);
 }
 
-// The shortest text that reads back as v exactly, valid as TOML: in plain
-// digits from 1e-4 to 1e15 ("40.0", not "4e+01"), with a tidy exponent beyond.
+// The shortest text that reads back as v exactly (exact_number), valid as
+// TOML: a tidy exponent ("6e-6", "1e16") and ".0" after a whole number in
+// plain digits ("40.0", not "40", which TOML reads as an integer).
 std::string format_real(double v) {
-  char buf[64];
-  int prec = 1;
-  for (; prec <= 17; ++prec) {
-    std::snprintf(buf, sizeof buf, "%.*g", prec, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  std::string s = buf;
-  const std::size_t e = s.find('e');
-  if (e != std::string::npos) {
-    const int exponent = std::atoi(s.c_str() + e + 1);
-    if (exponent >= 0 && exponent < 16) {
-      char fixed[64];
-      std::snprintf(fixed, sizeof fixed, "%.*f", std::max(0, prec - 1 - exponent), v);
-      if (std::strtod(fixed, nullptr) == v) s = fixed;
-    }
-    s = tidy_exponent(s);
-  }
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // "n": nan/inf never reach here
+  std::string s = tidy_exponent(exact_number(v));
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // "n": inf and nan are TOML as they are
   return s;
 }
 
