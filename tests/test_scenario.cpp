@@ -127,7 +127,46 @@ INSTANTIATE_TEST_SUITE_P(
             {"species.big", "exactly one of area_fraction or count"}},
         Bad{kBase, {"species.small.diameter_sd=0.3"}, {"diameter_sd", "diameter / 3"}},
         Bad{kBase, {"run.dump_interval=1e-7"}, {"run.dump_interval", "at least run.dt"}},
-        Bad{"[run\n", {}, {"bad.toml:1"}}));
+        Bad{"[run\n", {}, {"bad.toml:1"}},
+        // A wrong type in a file names its line, as an unknown key does.
+        Bad{"[run]\nduration = 'long'\n", {}, {"bad.toml:2: key 'run.duration' = 'long'", "must be a number"}},
+        Bad{kBase + "[tray]\nLx = -4.0\n", {}, {"bad.toml:9: key 'tray.Lx' = -4.0", "must be > 0"}},
+        Bad{"[run]\ndt = { a = 1 }\n", {}, {"bad.toml:2: key 'run.dt'", "must be a number"}},
+        // A value where a table belongs: "must be a table", not "unknown key".
+        Bad{"tray = 5\n", {}, {"bad.toml:1: key 'tray' = 5: must be a table ([tray], with keys tray.Lx,"}},
+        Bad{"[species]\nbig = true\n", {}, {"bad.toml:2: key 'species.big' = true: must be a table"}},
+        Bad{kBase, {"tray=5"}, {"--set tray=5: 'tray' is a table; set one of its keys: tray.Lx"}},
+        Bad{"foo = 1\n", {}, {"bad.toml:1: unknown key 'foo'; a scenario has the tables [run], [tray]"}}));
+
+// Bad input of the table's kind must not be called an unknown key nor list
+// every key of the schema.
+TEST(Scenario, ValueWhereATableBelongsIsNotAnUnknownKey) {
+  const std::string msg = error_of("tray = 5\n");
+  EXPECT_EQ(msg.find("unknown key"), std::string::npos) << msg;
+  EXPECT_EQ(msg.find("run.duration"), std::string::npos) << msg;
+}
+
+// Keys not given take the paper's values: an empty scenario is the stripes
+// point (0.30 big, 0.34 small, as scenarios/stripes.toml), and its resolved
+// scenario says so.
+TEST(Scenario, EmptyScenarioIsTheStripesPoint) {
+  const Scenario s = parse_scenario("", "empty.toml", {});
+  ASSERT_TRUE(s.big.area_fraction && s.small.area_fraction);
+  EXPECT_EQ(*s.big.area_fraction, 0.30);
+  EXPECT_EQ(*s.small.area_fraction, 0.34);
+  EXPECT_EQ(species_count(s.big, s.Lx, s.Ly), 306);
+  EXPECT_EQ(species_count(s.small, s.Lx, s.Ly), 687);
+  const Scenario t = parse_scenario(s.to_toml(), "resolved.toml", {});
+  EXPECT_EQ(*t.big.area_fraction, 0.30);
+  // A count given for one species leaves the other at its default.
+  const Scenario c = parse_scenario("", "empty.toml", {"species.big.count=5"});
+  EXPECT_EQ(*c.big.count, 5);
+  EXPECT_FALSE(c.big.area_fraction.has_value());
+  EXPECT_EQ(*c.small.area_fraction, 0.34);
+  // Neither with a dump: the dump gives the discs.
+  const Scenario f = parse_scenario("[init]\nkind = \"file\"\nfile = \"x\"\n", "f.toml", {}, nullptr, false);
+  EXPECT_FALSE(f.big.area_fraction || f.big.count || f.small.area_fraction || f.small.count);
+}
 
 TEST(Scenario, CoarseStepWarns) {
   std::vector<std::string> warnings;

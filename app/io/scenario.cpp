@@ -70,7 +70,7 @@ const std::vector<Key>& schema() {
       {"species.big.diameter_sd", RealRef(REF(big.diameter_sd)), Bound::NonNegative,
        "standard deviation of the diameter (cm); Gaussian cut at +-3 sd"},
       {"species.big.area_fraction", OptRealRef(REF(big.area_fraction)), Bound::Fraction01,
-       "area fraction Phi_b, eq. (6) (1); or give count"},
+       "area fraction Phi_b, eq. (6) (1); or give count; neither: 0.30 (the stripes point)"},
       {"species.big.count", OptIntRef(REF(big.count)), Bound::NonNegative,
        "number of discs (discs); or give area_fraction"},
       {"species.small.mass", RealRef(REF(small.mass)), Bound::Positive, "disc mass M_s (g)"},
@@ -80,7 +80,7 @@ const std::vector<Key>& schema() {
       {"species.small.diameter_sd", RealRef(REF(small.diameter_sd)), Bound::NonNegative,
        "standard deviation of the diameter (cm); Gaussian cut at +-3 sd"},
       {"species.small.area_fraction", OptRealRef(REF(small.area_fraction)), Bound::Fraction01,
-       "area fraction Phi_s, eq. (6) (1); or give count"},
+       "area fraction Phi_s, eq. (6) (1); or give count; neither: 0.34 (the stripes point)"},
       {"species.small.count", OptIntRef(REF(small.count)), Bound::NonNegative,
        "number of discs; or give area_fraction"},
       {"init.kind", StrRef(REF(init_kind)), Bound::Any,
@@ -219,12 +219,33 @@ std::string node_text(const toml::node& n) {
 
 struct Context {
   std::string where;  // file name or "--set k=v"
+  bool file = false;  // a file: messages give the line of the value
+  int line = 0;       // that line (1-based; 0 = none)
+  // The same context at the line of node n (of a file).
+  Context at(const toml::node& n) const {
+    Context c = *this;
+    if (file && n.source().begin.line > 0) c.line = int(n.source().begin.line);
+    return c;
+  }
+  std::string text() const { return where + (line > 0 ? ":" + std::to_string(line) : ""); }
 };
 
 [[noreturn]] void fail(const Context& c, const std::string& key, const std::string& value,
                        const std::string& what) {
-  throw ScenarioError(c.where + ": key '" + key + "'" + (value.empty() ? "" : " = " + value) +
-                      ": " + what);
+  throw ScenarioError(c.text() + ": key '" + key + "'" + (value.empty() ? "" : " = " + value) + ": " + what);
+}
+
+// "[run], [tray], ...": the tables of the schema, in its order.
+std::string table_list() {
+  std::string out, last;
+  for (const Key& k : schema()) {
+    const std::string p = k.path;
+    const std::string t = p.substr(0, p.rfind('.'));
+    if (t == last) continue;
+    last = t;
+    out += (out.empty() ? "[" : ", [") + t + "]";
+  }
+  return out;
 }
 
 void check_bound(const Context& c, const Key& k, double v, const std::string& text) {
@@ -251,7 +272,8 @@ void check_bound(const Context& c, const Key& k, double v, const std::string& te
 }
 
 // Store a TOML value into the scenario field of key k, checking type and bounds.
-void assign(Scenario& s, const Key& k, const toml::node& n, const Context& c) {
+void assign(Scenario& s, const Key& k, const toml::node& n, const Context& where) {
+  const Context c = where.at(n);
   const std::string text = node_text(n);
   std::visit(
       [&](auto ref) {
@@ -311,23 +333,23 @@ void assign(Scenario& s, const Key& k, const toml::node& n, const Context& c) {
 void walk(Scenario& s, const toml::table& t, const std::string& prefix, const Context& c) {
   for (auto&& [name, node] : t) {
     const std::string path = prefix + std::string(name.str());
-    if (const toml::table* sub = node.as_table()) {
-      if (known_keys_under(path + ".").empty())
-        throw ScenarioError(c.where + ": unknown table [" + path + "]; tables are [run], [tray], "
-                            "[contact], [noise], [species.big], [species.small], [init], [reference], [box2d], [video], "
-                            "[checkpoint]");
+    const Key* k = find_key(path);
+    const std::string under = known_keys_under(path + ".");
+    if (const toml::table* sub = node.as_table(); sub && !k) {
+      if (under.empty())
+        throw ScenarioError(c.at(node).text() + ": unknown table [" + path + "]; tables are " + table_list());
       walk(s, *sub, path + ".", c);
       continue;
     }
-    const Key* k = find_key(path);
+    if (!k && !under.empty())  // "tray = 5"
+      fail(c.at(node), path, node_text(node), "must be a table ([" + path + "], with keys " + under + ")");
     if (!k) {
       const std::string known = known_keys_under(prefix);
-      std::string line;
-      if (node.source().begin.line > 0) line = ":" + std::to_string(node.source().begin.line);
-      throw ScenarioError(c.where + line + ": unknown key '" + path + "'" +
-                          (known.empty() ? std::string() : "; known keys here: " + known));
+      throw ScenarioError(c.at(node).text() + ": unknown key '" + path + "'" +
+                          (prefix.empty() ? "; a scenario has the tables " + table_list()
+                                          : "; known keys here: " + known));
     }
-    assign(s, *k, node, c);
+    assign(s, *k, node, c);  // a table where a value belongs is refused there, as any wrong type
   }
 }
 
@@ -336,6 +358,17 @@ Scenario defaults() {
   s.big = SpeciesSpec{1.0, 0.28, 1.0, 0.0, std::nullopt, std::nullopt};
   s.small = SpeciesSpec{0.03, 0.34, 0.7, 0.119, std::nullopt, std::nullopt};
   return s;
+}
+
+// The paper's stripes point (Phi_s, Phi_b) = (0.34, 0.30), as
+// scenarios/stripes.toml: the area fractions of a species given neither
+// area_fraction nor count (1), so that an empty scenario runs that scene.
+constexpr double kDefaultAreaFractionBig = 0.30, kDefaultAreaFractionSmall = 0.34;
+
+void default_area_fractions(Scenario& s) {
+  if (s.init_kind == "file") return;  // the dump gives the discs
+  if (!s.big.area_fraction && !s.big.count) s.big.area_fraction = kDefaultAreaFractionBig;
+  if (!s.small.area_fraction && !s.small.count) s.small.area_fraction = kDefaultAreaFractionSmall;
 }
 
 void check_species(const Scenario& s, const SpeciesSpec& sp, const std::string& name,
@@ -348,9 +381,8 @@ void check_species(const Scenario& s, const SpeciesSpec& sp, const std::string& 
                           "': not allowed with init.kind = \"file\" (the dump gives the discs)");
     return;
   }
-  if (sp.area_fraction.has_value() == sp.count.has_value())
-    throw ScenarioError(where + ": [" + key + "]: give exactly one of area_fraction or count" +
-                        (sp.count ? " (both are set)" : " (neither is set)"));
+  if (sp.area_fraction && sp.count)
+    throw ScenarioError(where + ": [" + key + "]: give exactly one of area_fraction or count (both are set)");
   if (sp.diameter_sd * 3 >= sp.diameter)
     throw ScenarioError(where + ": key '" + key + ".diameter_sd' = " + format_real(sp.diameter_sd) +
                         ": must be below diameter / 3 = " + format_real(sp.diameter / 3) +
@@ -439,9 +471,12 @@ void apply_override(toml::table& t, const std::string& item) {
     throw ScenarioError("--set " + item + ": expected key=value, e.g. run.dt=1e-5");
   const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
   if (!find_key(key)) {
+    if (const std::string under = known_keys_under(key + "."); !under.empty())
+      throw ScenarioError("--set " + item + ": '" + key + "' is a table; set one of its keys: " + under);
     const std::string known = known_keys_under(table_prefix(key));
     throw ScenarioError("--set " + item + ": unknown key '" + key + "'" +
-                        (known.empty() ? "" : "; known keys here: " + known));
+                        (table_prefix(key).empty() || known.empty() ? "; a scenario has the tables " + table_list()
+                                                                    : "; known keys here: " + known));
   }
   // The value is read as TOML (1e-5, 3, "text", true); a bare word is a string.
   toml::table parsed;
@@ -543,12 +578,12 @@ Scenario parse_scenario(const std::string& text, const std::string& name,
   }
   Scenario s = defaults();
   s.source = name;
-  walk(s, t, "", Context{name});
+  walk(s, t, "", Context{name, true});
   // Overrides are checked one by one, so the message names the --set.
   for (const std::string& item : overrides) {
     toml::table one;
     apply_override(one, item);
-    walk(s, one, "", Context{"--set " + item});
+    walk(s, one, "", Context{"--set " + item, false});
     // A count given on the command line replaces an area fraction and back.
     const std::string key = item.substr(0, item.find('='));
     if (key == "species.big.count") s.big.area_fraction.reset();
@@ -556,6 +591,7 @@ Scenario parse_scenario(const std::string& text, const std::string& name,
     if (key == "species.small.count") s.small.area_fraction.reset();
     if (key == "species.small.area_fraction") s.small.count.reset();
   }
+  default_area_fractions(s);
   if (!overrides.empty()) {
     s.with_overrides = " with";
     for (const std::string& item : overrides) s.with_overrides += " --set " + item;

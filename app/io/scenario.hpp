@@ -32,6 +32,8 @@ struct SpeciesSpec {
   double drag = 0.28;      // mu (g/s)
   double diameter = 1;     // mean D (cm)
   double diameter_sd = 0;  // standard deviation of D (cm); Gaussian cut at +-3 sd
+  // One of the two is set after parsing (neither for init.kind = "file"): a
+  // scenario that gives neither takes the stripes point, 0.30 big, 0.34 small.
   std::optional<double> area_fraction;  // Phi of eq. (6) (1)
   std::optional<std::int64_t> count;    // number of discs (discs)
 
