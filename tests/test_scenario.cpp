@@ -52,12 +52,32 @@ TEST(Scenario, DefaultsAreThePapers) {
   EXPECT_EQ(species_count(s.small, 320, 20), 5495);
 }
 
+// A resolved scenario without its header comments (source, overrides).
+std::string body(const std::string& toml) { return toml.substr(toml.find("# Units:")); }
+
 TEST(Scenario, ResolvedTomlReadsBackTheSame) {
   const Scenario s = parse_scenario(kBase, "ok.toml", {"run.seed=42", "run.dt=1e-5"});
   const Scenario t = parse_scenario(s.to_toml(), "resolved.toml", {});
-  EXPECT_EQ(t.to_toml().substr(t.to_toml().find('\n')), s.to_toml().substr(s.to_toml().find('\n')));
+  EXPECT_EQ(body(t.to_toml()), body(s.to_toml()));
   EXPECT_EQ(t.seed, 42u);
   EXPECT_EQ(t.dt, 1e-5);
+}
+
+// The resolved scenario records the --set overrides that made it, in a
+// comment line at the top (the values themselves are in the tables), also
+// when an override holds a newline.
+TEST(Scenario, ResolvedTomlRecordsTheOverrides) {
+  const Scenario s = parse_scenario(kBase, "ok.toml", {"run.seed=42", "tray.Lx=41"});
+  EXPECT_EQ(s.overrides, (std::vector<std::string>{"run.seed=42", "tray.Lx=41"}));
+  const std::string toml = s.to_toml();
+  const std::size_t line2 = toml.find('\n') + 1;
+  EXPECT_EQ(toml.substr(line2, toml.find('\n', line2) - line2),
+            "# Overrides applied (their values are filled in below): --set run.seed=42 --set tray.Lx=41");
+  EXPECT_EQ(parse_scenario(kBase, "ok.toml", {}).to_toml().find("Overrides"), std::string::npos);
+  const Scenario odd = parse_scenario(kBase, "ok.toml", {"video.color=\"speed\"\n[x]"});
+  const std::string odd_toml = odd.to_toml();
+  EXPECT_NE(odd_toml.find("--set video.color=\"speed\"\\n[x]\n"), std::string::npos) << odd_toml;
+  EXPECT_EQ(body(parse_scenario(odd_toml, "resolved.toml", {}).to_toml()), body(odd_toml));
 }
 
 // Numbers in the resolved scenario are exact_number's shortest round trip

@@ -210,6 +210,24 @@ std::string format_string(const std::string& s) {
   return os.str();
 }
 
+// Text for a TOML comment: control characters (a newline would end the
+// comment) as \n, \r, \t or \xNN, and every byte above 0x7f as \xNN (it
+// may not be UTF-8, which a comment must be).
+std::string comment_text(const std::string& s) {
+  std::string out;
+  for (const char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (u >= 0x20 && u < 0x7f) {
+      out += ch;
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += ch == '\n' ? "\\n" : ch == '\r' ? "\\r" : ch == '\t' ? "\\t" : buf;
+    }
+  }
+  return out;
+}
+
 std::string node_text(const toml::node& n) {
   if (const auto* f = n.as_floating_point()) return format_real(f->get());  // toml++ prints 17 digits
   std::ostringstream os;
@@ -530,8 +548,13 @@ Model Scenario::model() const {
 
 std::string Scenario::to_toml() const {
   std::ostringstream os;
-  os << "# Resolved scenario (every default filled in) of " << source << "\n"
-     << "# Units: cgs (cm, g, s).\n";
+  os << "# Resolved scenario (every default filled in) of " << comment_text(source) << "\n";
+  if (!overrides.empty()) {
+    os << "# Overrides applied (their values are filled in below):";
+    for (const std::string& item : overrides) os << " --set " << comment_text(item);
+    os << "\n";
+  }
+  os << "# Units: cgs (cm, g, s).\n";
   std::string section;
   Scenario copy = *this;
   for (const Key& k : schema()) {
@@ -592,6 +615,7 @@ Scenario parse_scenario(const std::string& text, const std::string& name,
     if (key == "species.small.area_fraction") s.small.count.reset();
   }
   default_area_fractions(s);
+  s.overrides = overrides;
   if (!overrides.empty()) {
     s.with_overrides = " with";
     for (const std::string& item : overrides) s.with_overrides += " --set " + item;

@@ -49,6 +49,7 @@ struct SpeciesSpec {
 
 struct Scenario {
   std::string source;  // the file it was read from
+  std::vector<std::string> overrides;  // the --set items applied, in order ("key=value")
   std::string with_overrides;  // " with --set k=v ..." of the overrides applied, or ""
   // The file and the overrides, for a message about values that may be either's.
   std::string where() const { return source + with_overrides; }
@@ -110,7 +111,8 @@ struct Scenario {
   double checkpoint_interval = 300;   // wall time between checkpoints (s); 0 = none (signals still write one)
 
   Model model() const;
-  // The resolved scenario as TOML, every key present, with units as comments.
+  // The resolved scenario as TOML, every key present, with units as comments;
+  // its header comments name the source and the --set overrides applied.
   std::string to_toml() const;
 };
 

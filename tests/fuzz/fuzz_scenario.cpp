@@ -49,8 +49,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const trayseg::Scenario again = trayseg::parse_scenario(resolved, "resolved.toml", {}, nullptr, false);
     const std::string twice = again.to_toml();
-    // The first line names the source file; the rest must agree.
-    if (twice.substr(twice.find('\n')) != resolved.substr(resolved.find('\n')))
+    // The header comments name the source file and the overrides; the rest must agree.
+    const auto body = [](const std::string& t) { return t.substr(t.find("\n# Units:")); };
+    if (body(twice) != body(resolved))
       finding("the resolved scenario does not read back the same:\n" + resolved + "\n---\n" + twice);
   } catch (const std::exception& e) {
     finding(std::string("the resolved scenario is refused: ") + e.what() + "\n" + resolved);
