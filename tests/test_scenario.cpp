@@ -1,6 +1,7 @@
 // Scenario files: every bad input is refused with a message that names the
 // key and what is allowed; the command line exits 2 and writes nothing.
 #include "app/setup/initial_state.hpp"
+#include "app/io/output_folder.hpp"
 #include "app/io/scenario.hpp"
 
 #include <gtest/gtest.h>
@@ -272,6 +273,38 @@ TEST(ScenarioCli, OutputFolderThatCannotBeMadeIsRefused) {
   // A folder two levels down that can be made: the run makes it.
   EXPECT_EQ(run_cli("run " + scen + " --no-video --out " + (dir / "a" / "b").string()), 0);
   EXPECT_TRUE(fs::is_regular_file(dir / "a" / "b" / "summary.json"));
+  fs::remove_all(dir);
+}
+
+// A refusal of the output folder names it as the user knows it: the --out
+// they gave, or the command's default folder when they gave none.
+TEST(ScenarioCli, RefusedOutputFolderIsNamedAsGiven) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "trayseg_out_named";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "x") << "x";
+  auto message = [&](const fs::path& out, bool given) {
+    try {
+      check_output_folder(out, false, given);
+    } catch (const ScenarioError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message(dir, true).rfind("--out " + dir.string() + ": exists", 0), 0u) << message(dir, true);
+  const std::string def = message(dir, false);
+  EXPECT_EQ(def.rfind("the default output folder " + dir.string() + ": exists", 0), 0u) << def;
+  EXPECT_NE(def.find("choose another with --out"), std::string::npos) << def;
+  EXPECT_EQ(message(dir / "x" / "sub", false).rfind("the default output folder ", 0), 0u);
+  EXPECT_EQ(message(dir / "x", false).rfind("the default output folder ", 0), 0u);
+  // load_for_output passes it on.
+  try {
+    load_for_output(std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml", {}, dir, false, false);
+    FAIL() << "a non-empty folder was accepted";
+  } catch (const ScenarioError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("the default output folder ", 0), 0u) << e.what();
+  }
   fs::remove_all(dir);
 }
 

@@ -10,19 +10,22 @@ namespace trayseg {
 namespace fs = std::filesystem;
 
 Scenario load_for_output(const std::string& file, const std::vector<std::string>& overrides, const fs::path& out,
-                         bool force) {
+                         bool force, bool out_given) {
   std::vector<std::string> warnings;
   Scenario s = load_scenario(file, overrides, &warnings);
   for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
-  check_output_folder(out, force);
+  check_output_folder(out, force, out_given);
   return s;
 }
 
-void check_output_folder(const fs::path& out, bool force) {
+void check_output_folder(const fs::path& out, bool force, bool out_given) {
+  // The folder as the user knows it: the --out they gave, or the command's default.
+  const std::string name = (out_given ? "--out " : "the default output folder ") + out.string();
   if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out)) && !force)
-    throw ScenarioError("--out " + out.string() + ": exists and is not an empty folder; choose another or pass --force");
+    throw ScenarioError(name + ": exists and is not an empty folder; choose another" +
+                        (out_given ? "" : " with --out") + " or pass --force");
   if (fs::exists(out) && !fs::is_directory(out))
-    throw ScenarioError("--out " + out.string() + ": exists and is not a folder");
+    throw ScenarioError(name + ": exists and is not a folder" + (out_given ? "" : "; choose another with --out"));
   if (!fs::exists(out)) {
     // Whether it can be made: make it, then remove what was made (the
     // outermost folder that was missing, and so everything in it).
@@ -32,7 +35,7 @@ void check_output_folder(const fs::path& out, bool force) {
       top = top.parent_path();
     std::error_code ec;
     fs::create_directories(out, ec);
-    if (ec) throw ScenarioError("--out " + out.string() + ": the folder cannot be made (" + ec.message() + ")");
+    if (ec) throw ScenarioError(name + ": the folder cannot be made (" + ec.message() + ")");
     fs::remove_all(top, ec);
   }
 }

@@ -12,14 +12,17 @@ namespace trayseg {
 
 // The first step of every command that writes a run folder: load and check
 // the scenario (warnings to stderr) and refuse an output folder that is not
-// empty unless `force`. Throws ScenarioError.
+// empty unless `force`. `out_given`: the folder came from --out (false: it
+// is the command's default, and a refusal names it so). Throws ScenarioError.
 Scenario load_for_output(const std::string& file, const std::vector<std::string>& overrides,
-                         const std::filesystem::path& out, bool force);
+                         const std::filesystem::path& out, bool force, bool out_given = true);
 
 // Its folder check alone, for commands without a scenario file: a non-empty
 // folder needs `force`, a file is never one, and a folder that cannot be
-// made (a missing or read-only parent) is refused. Throws ScenarioError.
-void check_output_folder(const std::filesystem::path& out, bool force);
+// made (a missing or read-only parent) is refused; the message names
+// "--out DIR", or "the default output folder DIR" when !out_given. Throws
+// ScenarioError.
+void check_output_folder(const std::filesystem::path& out, bool force, bool out_given = true);
 
 // Files an earlier run in the folder may have left that a new run does not
 // necessarily write again: its videos and snapshots (this run may have
