@@ -143,7 +143,7 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{kBase, {"init.kind=layers", "species.small.area_fraction=0.46"}, {"layers", "0.92", "0.88"}},
         Bad{kBase, {"run.dt=1e-3"}, {"run.dt", "stability limit", "small-small"}},
         Bad{kBase, {"init.kind=file"}, {"not allowed", "init.kind"}},
-        Bad{"[init]\nkind = \"file\"\nfile = \"/no/such/dump\"\n", {}, {"init.file", "no such file"}},
+        Bad{"[init]\nkind = \"file\"\nfile = \"/no/such/dump\"\n", {}, {"init.file", "no such dump file or run folder; tried /no/such/dump"}},
         Bad{"[species.big]\narea_fraction = 0.3\ncount = 5\n[species.small]\ncount = 3\n", {},
             {"species.big", "exactly one of area_fraction or count"}},
         Bad{kBase, {"species.small.diameter_sd=0.3"}, {"diameter_sd", "diameter / 3"}},
@@ -366,6 +366,45 @@ TEST(ScenarioCli, ShortRunWritesEveryOutput) {
 
 namespace trayseg {
 namespace {
+
+// A relative init.file is looked up in the scenario file's folder first,
+// then in the working directory; the resolved scenario holds the absolute
+// path found, and a refusal names every path tried.
+TEST(Scenario, RelativeInitFileIsFoundFromTheScenariosFolderThenTheWorkingDirectory) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "trayseg_init_file";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "scen");
+  fs::create_directories(dir / "runs" / "r");
+  const std::string dump = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp ff pp\n"
+                           "0 40\n0 20\n-0.5 0.5\nITEM: ATOMS id type radius x y vx vy\n1 1 0.5 3 4 0 0\n";
+  std::ofstream(dir / "scen" / "d.lammpstrj") << dump;
+  std::ofstream(dir / "runs" / "r" / "dump.lammpstrj") << dump;
+  std::ofstream(dir / "scen" / "beside.toml") << "[init]\nkind = \"file\"\nfile = \"d.lammpstrj\"\n";
+  std::ofstream(dir / "scen" / "root.toml") << "[init]\nkind = \"file\"\nfile = \"runs/r\"\n";
+  std::ofstream(dir / "scen" / "none.toml") << "[init]\nkind = \"file\"\nfile = \"runs/none\"\n";
+  const fs::path cwd = fs::current_path();
+  // From elsewhere: the file beside the scenario.
+  fs::current_path(fs::temp_directory_path());
+  EXPECT_EQ(load_scenario((dir / "scen" / "beside.toml").string(), {}).init_file,
+            (dir / "scen" / "d.lammpstrj").string());
+  // From the project root, a path relative to it (as the shipped scenarios' runs/stripes).
+  fs::current_path(dir);
+  const Scenario root = load_scenario("scen/root.toml", {});
+  EXPECT_EQ(root.init_file, (dir / "runs" / "r").string());
+  EXPECT_EQ(parse_scenario(root.to_toml(), "/elsewhere/scenario.toml", {}).init_file, root.init_file);
+  try {
+    load_scenario("scen/none.toml", {});
+    ADD_FAILURE() << "a missing init.file was accepted";
+  } catch (const ScenarioError& e) {
+    const std::string msg = e.what();
+    EXPECT_NE(msg.find("scen/runs/none (relative to the scenario's folder)"), std::string::npos) << msg;
+    EXPECT_NE(msg.find(" and runs/none (relative to the working directory " + dir.string() + ")"), std::string::npos)
+        << msg;
+  }
+  fs::current_path(cwd);
+  fs::remove_all(dir);
+}
 
 // Every scenario file of the repository loads; the continuations read a dump.
 TEST(ScenarioFiles, AllLoad) {

@@ -87,7 +87,9 @@ const std::vector<Key>& schema() {
        "initial state: mixed, layers (big below Ly/2, small above), file (a dump)",
        {"mixed", "layers", "file"}},
       {"init.file", StrRef(REF(init_file)), Bound::Any,
-       "dump file, or run folder holding dump.lammpstrj, for kind = \"file\""},
+       "dump file, or run folder holding dump.lammpstrj, for kind = \"file\"; a relative path is looked up in "
+       "the scenario file's folder first (as an include), then in the working directory; the resolved "
+       "scenario holds the absolute path found"},
       {"init.frame", IntRef(REF(init_frame)), Bound::Any,
        "frame of that dump (frame index, 0-based; -1 = the last)"},
       {"init.max_overlap", RealRef(REF(init_max_overlap)), Bound::Fraction01,
@@ -407,7 +409,7 @@ void check_species(const Scenario& s, const SpeciesSpec& sp, const std::string& 
                         " cm, so that every drawn diameter is positive");
 }
 
-void check_consistency(const Scenario& s, std::vector<std::string>* warnings, bool check_files) {
+void check_consistency(const Scenario& s, std::vector<std::string>* warnings) {
   const std::string w = s.where();  // the values may be the file's or the overrides'
   check_species(s, s.big, "big", w);
   check_species(s, s.small, "small", w);
@@ -415,12 +417,6 @@ void check_consistency(const Scenario& s, std::vector<std::string>* warnings, bo
     if (s.init_file.empty())
       throw ScenarioError(w + ": key 'init.file': required with init.kind = \"file\" (a dump file "
                           "or a run folder)");
-    namespace fs = std::filesystem;
-    fs::path p = s.init_file;
-    if (fs::is_directory(p)) p /= "dump.lammpstrj";
-    if (check_files && !fs::is_regular_file(p))
-      throw ScenarioError(w + ": key 'init.file' = \"" + s.init_file + "\": no such file (" +
-                          p.string() + ")");
   } else if (!s.init_file.empty()) {
     throw ScenarioError(w + ": key 'init.file': only used with init.kind = \"file\"");
   }
@@ -481,6 +477,57 @@ void check_consistency(const Scenario& s, std::vector<std::string>* warnings, bo
                           format_limit(tc_min / 20) + " s of the fastest contact: collisions are "
                           "resolved with fewer than 20 steps and e, t_c lose accuracy");
   }
+}
+
+// init.file: an absolute path as it is; a relative one is looked up in the
+// scenario file's folder first (as a compiler finds an include), then in
+// the working directory (so "runs/stripes" in scenarios/ still finds the
+// run folder the README's first command makes from the project root). The
+// path found is stored absolute, so that the resolved scenario runs again
+// from anywhere. Throws ScenarioError naming every path tried.
+void resolve_init_file(Scenario& s, std::vector<std::string>* warnings) {
+  namespace fs = std::filesystem;
+  if (s.init_kind != "file" || s.init_file.empty()) return;
+  // The dump a candidate stands for: itself, or a run folder's dump.lammpstrj.
+  auto dump_of = [](const fs::path& p) {
+    std::error_code ec;
+    return fs::is_directory(p, ec) ? p / "dump.lammpstrj" : p;
+  };
+  auto usable = [&](const fs::path& p) {
+    std::error_code ec;
+    return fs::is_regular_file(dump_of(p), ec);
+  };
+  const fs::path given = s.init_file;
+  const fs::path folder = fs::path(s.source).parent_path();
+  std::vector<std::pair<fs::path, std::string>> tried;  // candidate, what it is relative to
+  std::error_code ec;
+  const fs::path cwd = fs::current_path(ec);
+  if (given.is_absolute()) {
+    tried.push_back({given, ""});
+  } else {
+    if (!folder.empty() && !fs::equivalent(folder, cwd, ec))
+      tried.push_back({folder / given, "relative to the scenario's folder"});
+    tried.push_back({given, "relative to the working directory " + cwd.string()});
+  }
+  for (std::size_t i = 0; i < tried.size(); ++i) {
+    if (!usable(tried[i].first)) continue;
+    const fs::path found = fs::absolute(tried[i].first, ec).lexically_normal();
+    if (warnings && i == 0 && tried.size() > 1 && usable(tried[1].first) &&
+        fs::absolute(tried[1].first, ec).lexically_normal() != found)
+      warnings->push_back("init.file = \"" + s.init_file + "\": found in the scenario's folder (" +
+                          found.string() + ") and in the working directory (" + tried[1].first.string() +
+                          "); the scenario's folder is used");
+    s.init_file = found.string();
+    return;
+  }
+  std::string list;
+  for (std::size_t i = 0; i < tried.size(); ++i) {
+    const fs::path d = dump_of(tried[i].first);
+    list += (i == 0 ? "" : i + 1 == tried.size() ? " and " : ", ") + d.string() +
+            (tried[i].second.empty() ? "" : " (" + tried[i].second + ")");
+  }
+  throw ScenarioError(s.where() + ": key 'init.file' = \"" + s.init_file + "\": no such dump file or run folder; tried " +
+                      list);
 }
 
 void apply_override(toml::table& t, const std::string& item) {
@@ -621,7 +668,8 @@ Scenario parse_scenario(const std::string& text, const std::string& name,
     for (const std::string& item : overrides) s.with_overrides += " --set " + item;
   }
   try {
-    check_consistency(s, warnings, check_files);
+    if (check_files) resolve_init_file(s, warnings);
+    check_consistency(s, warnings);
   } catch (const ScenarioError& e) {
     throw ScenarioCombinationError(e.what());
   }
