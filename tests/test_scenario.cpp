@@ -148,6 +148,16 @@ INSTANTIATE_TEST_SUITE_P(
             {"species.big", "exactly one of area_fraction or count"}},
         Bad{kBase, {"species.small.diameter_sd=0.3"}, {"diameter_sd", "diameter / 3"}},
         Bad{kBase, {"run.dump_interval=1e-7"}, {"run.dump_interval", "at least run.dt"}},
+        // A time step that cannot make sense is refused, and blamed, first.
+        Bad{kBase, {"run.dt=1e-300"}, {"key 'run.dt' = 1e-300: run.duration = 1.0 s is 1e300 steps", "at most 1e12"}},
+        Bad{kBase, {"tray.frequency=1e9"}, {"key 'run.dt' = 6e-6: does not resolve the drive", "at least 20",
+                                            "run.dt <= 5e-11 s"}},
+        Bad{kBase, {"run.dt=1e3"}, {"key 'run.dt' = 1000.0: above the stability limit"}},
+        Bad{kBase, {"run.backend=box2d", "box2d.dt=1"}, {"key 'box2d.dt' = 1.0: does not resolve the drive",
+                                                         "box2d.dt <= 0.004166 s"}},
+        Bad{kBase, {"run.backend=box2d", "tray.frequency=60"},
+            {"key 'box2d.dt' = 0 (the automatic Box2D step, 0.001 s", "does not resolve the drive"}},
+        Bad{kBase, {"run.backend=box2d", "box2d.dt=1e-300"}, {"key 'box2d.dt' = 1e-300", "at most 1e12"}},
         Bad{"[run\n", {}, {"bad.toml:1"}},
         // A wrong type in a file names its line, as an unknown key does.
         Bad{"[run]\nduration = 'long'\n", {}, {"bad.toml:2: key 'run.duration' = 'long'", "must be a number"}},

@@ -380,6 +380,18 @@ Scenario defaults() {
   return s;
 }
 
+// Steps a drive period must have at least (1): the tray velocity of eq. (2)
+// and the drag it exerts are sampled once per step, and with fewer than ~20
+// steps per period they are no longer a sinusoid (the rule of thumb of
+// t_c/20 for a contact, applied to the drive).
+constexpr double kMinStepsPerPeriod = 20;
+// The most steps a run may have (1): a run of two discs does 3.5e6 steps/s
+// (trayseg run scenarios/stripes.toml --set species.big.count=1 --set
+// species.small.count=1 --set run.duration=10 --no-video --threads 1: 1.67e6
+// steps in 0.47 s), so 1e12 steps take more than three days of the smallest
+// scene, and years of a real one.
+constexpr double kMaxSteps = 1e12;
+
 // The paper's stripes point (Phi_s, Phi_b) = (0.34, 0.30), as
 // scenarios/stripes.toml: the area fractions of a species given neither
 // area_fraction nor count (1), so that an empty scenario runs that scene.
@@ -409,6 +421,49 @@ void check_species(const Scenario& s, const SpeciesSpec& sp, const std::string& 
                         " cm, so that every drawn diameter is positive");
 }
 
+// The backend's own step as a message names it: "key 'run.dt' = 6e-6".
+std::string step_text(const Scenario& s) {
+  if (s.backend != "box2d") return "key 'run.dt' = " + format_real(s.dt);
+  if (s.box2d_dt > 0) return "key 'box2d.dt' = " + format_real(s.box2d_dt);
+  return "key 'box2d.dt' = 0 (the automatic Box2D step, " + format_real(s.backend_dt()) +
+         " s from the total area fraction)";
+}
+
+// The time step of the selected backend (run.dt, or box2d.dt / the automatic
+// Box2D step) against what it must resolve, most basic first: the stiffest
+// contact (reference only: Box2D resolves contacts as hard constraints),
+// the drive, and a step count that a run can finish.
+void check_time_step(const Scenario& s, std::vector<std::string>* warnings) {
+  const std::string w = s.where();
+  const double step = s.backend_dt();
+  const std::string key = s.backend == "box2d" ? "box2d.dt" : "run.dt";
+  if (s.backend == "reference") {
+    const ContactLimits lim = contact_limits(s.model());
+    const double tc_min = lim.min_contact_time;
+    if (s.dt > lim.stability_limit)
+      throw ScenarioError(w + ": key 'run.dt' = " + format_real(s.dt) + ": above the stability limit " +
+                          format_limit(lim.stability_limit) + " s of the stiffest contact (" + lim.stiffest +
+                          "); use at most t_c/20 = " + format_limit(tc_min / 20) + " s");
+    if (s.dt > tc_min / 20 && warnings)
+      warnings->push_back("run.dt = " + format_real(s.dt) + " s is above t_c/20 = " + format_limit(tc_min / 20) +
+                          " s of the fastest contact: collisions are resolved with fewer than 20 steps and e, t_c "
+                          "lose accuracy");
+  }
+  if (s.amplitude > 0 && s.frequency > 0) {
+    const double period = 1 / s.frequency;
+    if (period / step < kMinStepsPerPeriod)
+      throw ScenarioError(w + ": " + step_text(s) + ": does not resolve the drive: its period 1/tray.frequency = " +
+                          format_short(period) + " s is " + format_short(period / step) + " steps; at least " +
+                          std::to_string(int(kMinStepsPerPeriod)) + " are needed: use " + key + " <= " +
+                          format_limit(period / kMinStepsPerPeriod) + " s (or a lower tray.frequency)");
+  }
+  const double steps = s.duration / step;
+  if (!(steps <= kMaxSteps))
+    throw ScenarioError(w + ": " + step_text(s) + ": run.duration = " + format_real(s.duration) + " s is " +
+                        format_short(steps) + " steps of it; a run can do at most " + format_short(kMaxSteps) +
+                        " (more than a day even for two discs): use a larger " + key + " or a shorter run.duration");
+}
+
 void check_consistency(const Scenario& s, std::vector<std::string>* warnings) {
   const std::string w = s.where();  // the values may be the file's or the overrides'
   check_species(s, s.big, "big", w);
@@ -423,6 +478,9 @@ void check_consistency(const Scenario& s, std::vector<std::string>* warnings) {
   if (s.init_frame < -1)
     throw ScenarioError(w + ": key 'init.frame' = " + std::to_string(s.init_frame) +
                         ": must be >= 0, or -1 for the last frame");
+  // The time step first: a step that cannot work is its fault, not that of
+  // the intervals measured in it.
+  check_time_step(s, warnings);
   const double step = s.backend_dt();
   const std::string step_key = s.backend == "box2d" ? "the Box2D time step" : "run.dt";
   for (auto [key, v] : {std::pair{"run.duration", s.duration},
@@ -460,22 +518,6 @@ void check_consistency(const Scenario& s, std::vector<std::string>* warnings) {
       throw ScenarioError(w + ": init.kind = \"layers\": a species at area fraction " +
                           format_short(std::max(fb, fs)) + " fills its half of the tray to " +
                           format_short(2 * std::max(fb, fs)) + "; at most " + format_real(limit));
-  }
-  // Time step against the stiffest contact (reference backend only: Box2D
-  // resolves contacts as hard constraints and has no spring).
-  const ContactLimits lim = contact_limits(s.model());
-  const double dt_limit = lim.stability_limit, tc_min = lim.min_contact_time;
-  const std::string& stiffest = lim.stiffest;
-  if (s.backend == "reference") {
-    if (s.dt > dt_limit)
-      throw ScenarioError(w + ": key 'run.dt' = " + format_real(s.dt) +
-                          ": above the stability limit " + format_limit(dt_limit) +
-                          " s of the stiffest contact (" + stiffest +
-                          "); use at most t_c/20 = " + format_limit(tc_min / 20) + " s");
-    if (s.dt > tc_min / 20 && warnings)
-      warnings->push_back("run.dt = " + format_real(s.dt) + " s is above t_c/20 = " +
-                          format_limit(tc_min / 20) + " s of the fastest contact: collisions are "
-                          "resolved with fewer than 20 steps and e, t_c lose accuracy");
   }
 }
 
