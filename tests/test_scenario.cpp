@@ -158,6 +158,11 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{kBase, {"run.backend=box2d", "tray.frequency=60"},
             {"key 'box2d.dt' = 0 (the automatic Box2D step, 0.001 s", "does not resolve the drive"}},
         Bad{kBase, {"run.backend=box2d", "box2d.dt=1e-300"}, {"key 'box2d.dt' = 1e-300", "at most 1e12"}},
+        // Intervals and snapshot times beyond any step count (their steps_of aborted the run).
+        Bad{kBase, {"run.dump_interval=1e300"}, {"key 'run.dump_interval' = 1e300", "steps of run.dt", "at most 1e12"}},
+        Bad{kBase, {"run.series_interval=1e300"}, {"key 'run.series_interval' = 1e300", "at most 1e12"}},
+        Bad{kBase, {"video.speedup=1e300", "video.fps=1e-300"}, {"video.speedup", "at most 1e12"}},
+        Bad{kBase, {"video.snapshots=[1e300]"}, {"key 'video.snapshots': 1e300 s", "at most 1e12"}},
         Bad{"[run\n", {}, {"bad.toml:1"}},
         // A wrong type in a file names its line, as an unknown key does.
         Bad{"[run]\nduration = 'long'\n", {}, {"bad.toml:2: key 'run.duration' = 'long'", "must be a number"}},

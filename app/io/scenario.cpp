@@ -489,10 +489,23 @@ void check_consistency(const Scenario& s, std::vector<std::string>* warnings) {
     if (v < step)
       throw ScenarioError(w + ": key '" + key + "' = " + format_real(v) + ": must be at least " +
                           step_key + " = " + format_real(step) + " s");
+    else if (!(v / step <= kMaxSteps))  // longer than the run is fine, beyond a step count is not
+      throw ScenarioError(w + ": key '" + key + "' = " + format_real(v) + ": is " + format_short(v / step) +
+                          " steps of " + step_key + " = " + format_real(step) + " s; at most " +
+                          format_short(kMaxSteps));
   if (s.video_frame_interval() < step)
     throw ScenarioError(w + ": keys 'video.speedup' / 'video.fps': a frame every " +
                         format_real(s.video_frame_interval()) + " s of simulated time is less than " +
                         step_key + " = " + format_real(step) + " s");
+  if (!(s.video_frame_interval() / step <= kMaxSteps))
+    throw ScenarioError(w + ": keys 'video.speedup' / 'video.fps': a frame every " +
+                        format_real(s.video_frame_interval()) + " s of simulated time is " +
+                        format_short(s.video_frame_interval() / step) + " steps of " + step_key + "; at most " +
+                        format_short(kMaxSteps));
+  for (double t : s.video_snapshots)
+    if (!(t / step <= kMaxSteps))
+      throw ScenarioError(w + ": key 'video.snapshots': " + format_real(t) + " s is " + format_short(t / step) +
+                          " steps of " + step_key + "; at most " + format_short(kMaxSteps));
   for (double t : s.video_snapshots)
     if (t > s.duration && warnings)
       warnings->push_back("video.snapshots: " + format_real(t) + " s is after the end of the run (" +
