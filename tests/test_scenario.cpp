@@ -214,6 +214,47 @@ TEST(Scenario, CoarseStepWarns) {
   EXPECT_TRUE(warnings.empty());
 }
 
+// Sampling of a driven scene (12 Hz): series rows one drive period apart
+// unless given, video frames a whole number of periods apart, and a warning
+// for an interval that is not a whole number of periods. Undriven: 0.1 s.
+TEST(Scenario, SamplingFollowsTheDrive) {
+  std::vector<std::string> warnings;
+  const Scenario s = parse_scenario(kBase, "ok.toml", {}, &warnings);
+  EXPECT_EQ(s.series_interval, 1.0 / 12);
+  EXPECT_TRUE(s.video_whole_periods);
+  EXPECT_DOUBLE_EQ(s.video_frame_interval(), 2.0 / 12);  // 5 / 25 = 0.2 s = 2.4 periods -> 2
+  EXPECT_TRUE(warnings.empty());
+  // The resolved scenario holds the resolved numbers and reads back to them.
+  const Scenario again = parse_scenario(s.to_toml(), "resolved.toml", {"tray.frequency=5"});
+  EXPECT_EQ(again.series_interval, 1.0 / 12);
+  EXPECT_EQ(parse_scenario(kBase, "ok.toml", {"tray.amplitude=0"}).series_interval, 0.1);
+  EXPECT_EQ(parse_scenario(kBase, "ok.toml", {"tray.frequency=0"}).series_interval, 0.1);
+  EXPECT_EQ(parse_scenario(kBase, "ok.toml", {"tray.frequency=5"}).series_interval, 0.2);
+  EXPECT_EQ(parse_scenario(kBase, "ok.toml", {"run.series_interval=0.5"}).series_interval, 0.5);
+  // Frames: at least one period; not rounded when asked not to or undriven.
+  EXPECT_DOUBLE_EQ(parse_scenario(kBase, "ok.toml", {"video.speedup=0.5"}).video_frame_interval(), 1.0 / 12);
+  EXPECT_DOUBLE_EQ(parse_scenario(kBase, "ok.toml", {"video.whole_periods=false"}).video_frame_interval(), 0.2);
+  EXPECT_DOUBLE_EQ(parse_scenario(kBase, "ok.toml", {"tray.amplitude=0"}).video_frame_interval(), 0.2);
+  EXPECT_NE(s.to_toml().find("\nwhole_periods = true  #"), std::string::npos);
+  // 0.1 s is 1.2 periods: the phases cycle every 5 rows.
+  warnings.clear();
+  parse_scenario(kBase, "ok.toml", {"run.series_interval=0.1", "run.dump_interval=0.5"}, &warnings);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0].rfind("run.series_interval = 0.1 s is 1.2 drive periods", 0), 0u) << warnings[0];
+  EXPECT_NE(warnings[0].find("every 5 samples"), std::string::npos) << warnings[0];
+  EXPECT_NE(warnings[0].find("run.series_interval = 0.08333333333333333 (1 period)"), std::string::npos)
+      << warnings[0];
+  warnings.clear();
+  parse_scenario(kBase, "ok.toml", {"run.dump_interval=0.3"}, &warnings);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_EQ(warnings[0].rfind("run.dump_interval = 0.3 s is 3.6 drive periods", 0), 0u) << warnings[0];
+  // A whole number of samples per period, or no drive: no warning.
+  warnings.clear();
+  parse_scenario(kBase, "ok.toml", {"run.series_interval=0.041666666666666664"}, &warnings);
+  parse_scenario(kBase, "ok.toml", {"run.series_interval=0.1", "tray.amplitude=0"}, &warnings);
+  EXPECT_TRUE(warnings.empty()) << warnings[0];
+}
+
 // The command line: exit code 2, message on stderr, and no output folder.
 int run_cli(const std::string& args) {
   const int rc = std::system((std::string(TRAYSEG_BINARY) + " " + args + " 2>/dev/null").c_str());

@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <variant>
 
@@ -51,7 +52,8 @@ const std::vector<Key>& schema() {
       {"run.dump_interval", RealRef(REF(dump_interval)), Bound::Positive,
        "time between frames of dump.lammpstrj (s)"},
       {"run.series_interval", RealRef(REF(series_interval)), Bound::Positive,
-       "time between rows of series.csv (s)"},
+       "time between rows of series.csv (s); not given: one drive period 1/tray.frequency when the tray is "
+       "driven, else 0.1"},
       {"tray.Lx", RealRef(REF(Lx)), Bound::Positive, "tray length along the drive, periodic (cm)"},
       {"tray.Ly", RealRef(REF(Ly)), Bound::Positive, "tray width between the walls (cm)"},
       {"tray.amplitude", RealRef(REF(amplitude)), Bound::NonNegative, "drive amplitude A (cm)"},
@@ -134,6 +136,9 @@ const std::vector<Key>& schema() {
        "window: width (cm); 0 = Lx/4"},
       {"video.snapshots", RealListRef(REF(video_snapshots)), Bound::NonNegative,
        "times of PNG snapshots snapshot_<t>s.png (s)"},
+      {"video.whole_periods", BoolRef(REF(video_whole_periods)), Bound::Any,
+       "round the frame interval speedup / fps to the nearest whole number (at least 1) of drive periods "
+       "when the tray is driven, so that the tray stands still from frame to frame (bool)"},
       {"checkpoint.interval", RealRef(REF(checkpoint_interval)), Bound::NonNegative,
        "wall time between checkpoints of the run (s); 0 = none (SIGINT, SIGTERM and a failure still write "
        "one); trayseg resume DIR continues from the last"},
@@ -375,6 +380,7 @@ void walk(Scenario& s, const toml::table& t, const std::string& prefix, const Co
 
 Scenario defaults() {
   Scenario s;
+  s.series_interval = std::numeric_limits<double>::quiet_NaN();  // not given: resolve_sampling()
   s.big = SpeciesSpec{1.0, 0.28, 1.0, 0.0, std::nullopt, std::nullopt};
   s.small = SpeciesSpec{0.03, 0.34, 0.7, 0.119, std::nullopt, std::nullopt};
   return s;
@@ -396,6 +402,41 @@ constexpr double kMaxSteps = 1e12;
 // scenarios/stripes.toml: the area fractions of a species given neither
 // area_fraction nor count (1), so that an empty scenario runs that scene.
 constexpr double kDefaultAreaFractionBig = 0.30, kDefaultAreaFractionSmall = 0.34;
+
+// The series interval not given: one drive period, or 0.1 s undriven.
+void resolve_sampling(Scenario& s) {
+  if (std::isnan(s.series_interval)) s.series_interval = s.drive_period() > 0 ? s.drive_period() : 0.1;
+}
+
+bool whole(double x) { return std::abs(x - std::round(x)) <= 1e-9 * x; }
+
+// Warns when a sampling interval of a driven scene is not a whole number of
+// drive periods (to 1e-9 relative; a whole number of samples per period is
+// fine too): its samples see the drive at phases that repeat only every
+// few samples, which aliases whatever follows the drive (kT, the wall
+// pressure, the tray's position in a frame) into a slow cycle.
+void warn_aliasing(const Scenario& s, std::vector<std::string>* warnings) {
+  const double period = s.drive_period();
+  if (!warnings || !(period > 0)) return;
+  for (auto [key, v] : {std::pair{"run.series_interval", s.series_interval},
+                        std::pair{"run.dump_interval", s.dump_interval}}) {
+    const double r = v / period;  // periods per sample
+    if (whole(r) || (r < 1 && whole(1 / r))) continue;
+    int cycle = 0;  // samples until the phase repeats
+    for (int q = 2; q <= 1000 && !cycle; ++q)
+      if (whole(q * r)) cycle = q;
+    const double n = r >= 1 ? std::round(r) : std::round(1 / r);  // periods per sample, or samples per period
+    const std::string use = r >= 1 ? format_real(n * period) + " (" + format_short(n) + (n == 1 ? " period)" : " periods)")
+                                   : format_real(period / n) + " (" + format_short(n) + " samples per period)";
+    warnings->push_back(
+        std::string(key) + " = " + format_real(v) + " s is " + format_short(r) +
+        " drive periods (1/tray.frequency = " + format_short(period) + " s): its samples see the drive at " +
+        (cycle ? std::to_string(cycle) + " phases in turn, so what follows the drive cycles every " +
+                     std::to_string(cycle) + " samples (" + format_short(cycle * v) + " s)"
+               : std::string("ever-changing phases, so what follows the drive drifts from sample to sample")) +
+        "; use a whole number of periods, e.g. " + key + " = " + use);
+  }
+}
 
 void default_area_fractions(Scenario& s) {
   if (s.init_kind == "file") return;  // the dump gives the discs
@@ -506,6 +547,7 @@ void check_consistency(const Scenario& s, std::vector<std::string>* warnings) {
     if (!(t / step <= kMaxSteps))
       throw ScenarioError(w + ": key 'video.snapshots': " + format_real(t) + " s is " + format_short(t / step) +
                           " steps of " + step_key + "; at most " + format_short(kMaxSteps));
+  warn_aliasing(s, warnings);
   for (double t : s.video_snapshots)
     if (t > s.duration && warnings)
       warnings->push_back("video.snapshots: " + format_real(t) + " s is after the end of the run (" +
@@ -631,6 +673,12 @@ double Scenario::backend_dt() const {
   return phi <= 0.70 ? 1e-3 : phi <= 0.82 ? 2e-4 : 1e-4;
 }
 
+double Scenario::video_frame_interval() const {
+  const double raw = video_speedup / video_fps, period = drive_period();
+  if (!video_whole_periods || !(period > 0)) return raw;
+  return std::max(1.0, std::round(raw / period)) * period;
+}
+
 Model Scenario::model() const {
   Model m;
   m.Lx = Lx;
@@ -717,6 +765,7 @@ Scenario parse_scenario(const std::string& text, const std::string& name,
     if (key == "species.small.area_fraction") s.small.count.reset();
   }
   default_area_fractions(s);
+  resolve_sampling(s);
   s.overrides = overrides;
   if (!overrides.empty()) {
     s.with_overrides = " with";

@@ -60,12 +60,17 @@ struct Scenario {
   std::uint64_t seed = 1;        // keys every random number (integer, no unit)
   std::string backend = "reference";  // "reference" or "box2d" (name, no unit)
   double dump_interval = 1;      // time between dump frames (s)
-  double series_interval = 0.1;  // time between rows of series.csv (s)
+  // Time between rows of series.csv (s). Not given in a scenario file: one
+  // drive period 1/tray.frequency when the tray is driven, else 0.1 s.
+  double series_interval = 0.1;
 
   // [tray]
   double Lx = 40, Ly = 20;       // length (periodic) and width (walls) (cm)
   double amplitude = 1.2;        // A (cm)
   double frequency = 12;         // nu (Hz)
+  // The drive period 1/frequency (s), or 0 when the tray does not move
+  // (amplitude or frequency 0).
+  double drive_period() const { return amplitude > 0 && frequency > 0 ? 1 / frequency : 0; }
 
   // [contact]
   double kn = 2e5;               // spring constant (g/s^2)
@@ -103,9 +108,13 @@ struct Scenario {
   double video_window_x0 = 0;         // window: left edge (cm)
   double video_window_width = 0;      // window: width (cm); 0 = Lx/4
   std::vector<double> video_snapshots;  // times of PNG snapshots (s)
+  bool video_whole_periods = true;    // round the frame interval to whole drive periods (bool)
 
-  // Simulated time between two video frames (s).
-  double video_frame_interval() const { return video_speedup / video_fps; }
+  // Simulated time between two video frames (s): video_speedup / video_fps,
+  // rounded to the nearest whole number (at least 1) of drive periods when
+  // the tray is driven and video_whole_periods, so that every frame shows
+  // the tray at the same phase.
+  double video_frame_interval() const;
 
   // [checkpoint]
   double checkpoint_interval = 300;   // wall time between checkpoints (s); 0 = none (signals still write one)
