@@ -125,6 +125,11 @@ struct Scenario {
   std::string to_toml() const;
 };
 
+// Numbers as the scenario's messages and files write them.
+std::string toml_number(double v);   // the shortest exact text, as a TOML float ("40.0", "6e-6")
+std::string short_number(double v);  // four significant digits, for a derived number
+std::string limit_number(double v);  // four significant digits rounded down, for a limit to copy
+
 // Parse FILE, apply "key=value" overrides, check every key and value.
 // Throws ScenarioError (ScenarioCombinationError when the keys are valid
 // one by one but not together; its message names the overrides in play). Warnings (valid but questionable values) go to *warnings.

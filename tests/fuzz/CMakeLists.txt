@@ -11,6 +11,7 @@ endif()
 set(fuzz_flags -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1)
 add_library(trayseg_fuzz_lib STATIC
   ${PROJECT_SOURCE_DIR}/app/io/scenario.cpp
+  ${PROJECT_SOURCE_DIR}/app/setup/scenario_checks.cpp
   ${PROJECT_SOURCE_DIR}/app/io/dump.cpp
   ${PROJECT_SOURCE_DIR}/app/io/checkpoint.cpp
   ${PROJECT_SOURCE_DIR}/app/driver/guard.cpp
