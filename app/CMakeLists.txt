@@ -16,6 +16,7 @@ add_library(trayseg_app STATIC
   io/summary.cpp
   io/tracked_file.cpp
   setup/initial_state.cpp
+  setup/resources.cpp
   setup/scenario_checks.cpp
   studies/accuracy.cpp
   studies/analyze.cpp

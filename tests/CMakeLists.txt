@@ -5,6 +5,7 @@ add_executable(trayseg_tests
   test_periodic.cpp
   test_determinism.cpp
   test_scenario.cpp
+  test_resources.cpp
   test_packing.cpp
   test_box2d.cpp
   test_render.cpp

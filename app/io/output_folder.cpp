@@ -10,11 +10,14 @@ namespace trayseg {
 namespace fs = std::filesystem;
 
 Scenario load_for_output(const std::string& file, const std::vector<std::string>& overrides, const fs::path& out,
-                         bool force, bool out_given) {
-  std::vector<std::string> warnings;
+                         bool force, bool out_given, const ResourceOptions& resources) {
+  std::vector<std::string> warnings, notes, cost_warnings;
   Scenario s = load_scenario(file, overrides, &warnings);
   for (const auto& w : warnings) std::cerr << "warning: " << w << "\n";
+  check_resources(s, resources, &notes, &cost_warnings);
   check_output_folder(out, force, out_given);
+  for (const auto& n : notes) std::cerr << "note: " << n << "\n";
+  for (const auto& w : cost_warnings) std::cerr << "warning: " << w << "\n";
   return s;
 }
 

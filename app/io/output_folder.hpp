@@ -3,6 +3,7 @@
 #pragma once
 
 #include "app/io/scenario.hpp"
+#include "app/setup/resources.hpp"
 
 #include <filesystem>
 #include <string>
@@ -11,11 +12,16 @@
 namespace trayseg {
 
 // The first step of every command that writes a run folder: load and check
-// the scenario (warnings to stderr) and refuse an output folder that is not
-// empty unless `force`. `out_given`: the folder came from --out (false: it
-// is the command's default, and a refusal names it so). Throws ScenarioError.
+// the scenario (warnings to stderr), refuse one that does not fit this
+// machine's memory (check_resources, app/setup/resources.hpp: `resources`
+// says how many threads and which backends the command uses) and an output
+// folder that is not empty unless `force`; then say on stderr how long the
+// packing and the run are expected to take when that is more than a
+// minute. `out_given`: the folder came from --out (false: it is the
+// command's default, and a refusal names it so). Throws ScenarioError.
 Scenario load_for_output(const std::string& file, const std::vector<std::string>& overrides,
-                         const std::filesystem::path& out, bool force, bool out_given = true);
+                         const std::filesystem::path& out, bool force, bool out_given = true,
+                         const ResourceOptions& resources = {});
 
 // Its folder check alone, for commands without a scenario file: a non-empty
 // folder needs `force`, a file is never one, and a folder that cannot be
