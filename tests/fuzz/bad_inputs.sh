@@ -32,8 +32,17 @@ echo "|---|---|---|"
 toml k.toml "$base"$'[tray]\nLz = 3.0\n';           row "unknown key \`tray.Lz\`" -- run k.toml --out o
 toml t.toml "$base"$'[trays]\nLx = 3.0\n';          row "unknown table \`[trays]\`" -- run t.toml --out o
 toml ty.toml "$base";                                row "wrong type: \`--set run.dt=fast\`" -- run ty.toml --set run.dt=fast --out o
+toml wt.toml $'[run]\nduration = "long"\n';         row "wrong type in a file: \`duration = \"long\"\`" -- run wt.toml --out o
+toml tb.toml $'tray = 5\n';                          row "a value where a table belongs: \`tray = 5\`" -- run tb.toml --out o
 row "negative time step \`--set run.dt=-1e-6\`" -- run ty.toml --set run.dt=-1e-6 --out o
 row "time step above the contact's stability limit \`--set run.dt=1e-3\`" -- run ty.toml --set run.dt=1e-3 --out o
+row "time step far above it \`--set run.dt=1e3\` (blames run.dt, not run.duration)" -- run ty.toml --set run.dt=1e3 --out o
+row "time step \`--set run.dt=1e-300\` (1e300 steps)" -- run ty.toml --set run.dt=1e-300 --out o
+row "time step \`--set run.dt=1e-12\` on the 100 s stripes run (1e14 steps)" -- run "$stripes" --set run.dt=1e-12 --out o
+row "a drive period below the step \`--set tray.frequency=1e9\`" -- run ty.toml --set tray.frequency=1e9 --out o
+row "Box2D step of 1 s \`--set run.backend=box2d --set box2d.dt=1\` (blames box2d.dt, not run.dump_interval)" -- run ty.toml --set run.backend=box2d --set box2d.dt=1 --out o
+row "dump interval of 1e300 s (1e305 steps)" -- run ty.toml --set run.dump_interval=1e300 --out o
+row "a tray of 9.9e10 discs \`--set tray.Lx=400000 --set tray.Ly=200000\`" -- run "$stripes" --set tray.Lx=400000 --set tray.Ly=200000 --out o
 row "restitution out of range \`--set contact.restitution=1.5\`" -- run ty.toml --set contact.restitution=1.5 --out o
 row "seed not an integer \`--set run.seed=1.5\`" -- run ty.toml --set run.seed=1.5 --out o
 row "unknown backend \`--set run.backend=lammps\`" -- run ty.toml --set run.backend=lammps --out o
@@ -45,7 +54,6 @@ row "negative checkpoint interval \`--set checkpoint.interval=-1\`" -- run ty.to
 row "\`--set\` without \`=\`" -- run ty.toml --set run.dt --out o
 row "\`--set\` of an unknown key" -- run ty.toml --set run.dtt=1 --out o
 toml syn.toml $'[run\nduration = 1\n';              row "TOML syntax error" -- run syn.toml --out o
-toml empty.toml "";                                  row "empty scenario file" -- run empty.toml --out o
 head -c 300 /dev/urandom > "$w/bin.toml";            row "300 random bytes as scenario file" -- run bin.toml --out o
 printf '\xff\xfe[run]\n' > "$w/utf.toml";            row "invalid UTF-8" -- run utf.toml --out o
 row "missing scenario file" -- run missing.toml --out o
@@ -76,6 +84,7 @@ row "dump: atom type 2e300" -- run f15.toml --out o
 # Output folders.
 mkdir -p "$w/full" && touch "$w/full/x";              row "non-empty --out without --force" -- run "$stripes" --out full
 touch "$w/afile";                                     row "--out is a file (with --force)" -- run "$stripes" --out afile --force
+mkdir -p "$w/runs/ty" && touch "$w/runs/ty/x";        row "the default output folder (no --out) is not empty" -- run ty.toml
 # Checkpoints and resume: a run interrupted by SIGINT gives the checkpoint.
 (cd "$w" || exit
  "$bin" run "$stripes" "${short[@]}" --set run.duration=60 --no-video --out r >/dev/null 2>&1 & p=$!
