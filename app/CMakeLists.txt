@@ -31,6 +31,8 @@ add_library(trayseg_app STATIC
   io/summary.cpp
   io/tracked_file.cpp
   setup/initial_state.cpp
+  setup/resources.cpp
+  setup/scenario_checks.cpp
   studies/accuracy.cpp
   studies/accuracy_cases.cpp
   studies/accuracy_cost.cpp
