@@ -5,6 +5,7 @@ add_library(trayseg_physics STATIC
   box2d/box2d_backend.cpp
   reference/neighbor_list.cpp
   reference/reference_backend.cpp
+  reference/threads.cpp
   setup/packing.cpp
 )
 target_include_directories(trayseg_physics PUBLIC ${PROJECT_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})

@@ -16,165 +16,20 @@
 #include "physics/blob.hpp"
 #include "physics/reference/reference_backend.hpp"
 #include "physics/reference/neighbor_list.hpp"
+#include "physics/reference/threads.hpp"
 #include "physics/reference/tick_histogram.hpp"
 
 #include <algorithm>
-#include <numeric>
-#include <atomic>
 #include <cmath>
-#include <stdexcept>
-#include <functional>
 #include <memory>
-#include <thread>
-
-#include <immintrin.h>
-#include <linux/futex.h>
-#include <sys/syscall.h>
-#include <unistd.h>
-
-#include <climits>
+#include <numeric>
+#include <stdexcept>
 
 namespace trayseg {
 namespace {
 
-// A barrier in which each thread announces its arrival in a cache line of
-// its own and reads the others' lines: on the critical path one line goes
-// from the last arriver's core to each waiter's, and no line is written by
-// two cores (a shared counter would cross between the cores two or three
-// times per barrier; one line from core to core costs about 500 ns on the
-// machines this runs on, `trayseg bench` prints it). Waiters spin for a
-// while (a step takes only tens of microseconds, far less than a futex
-// wake-up), then sleep on a futex, so that a machine with more runnable
-// threads than cores does not lose whole time slices to a spinning waiter.
-//
-// Each arrival may raise a flag; every thread leaves with the OR of all of
-// them. A thread's word holds its arrival count (epoch), the flag it
-// raised and the one of its previous arrival: a faster thread may already
-// have arrived at the next barrier when a slower one reads its word.
-//
-// The barrier can be split: arrive() announces, depart() waits for the
-// others, and between the two a thread may do work that needs nothing the
-// others write before they arrive (a split-phase barrier). A thread is at
-// most one barrier ahead of another: it arrives at the next barrier only
-// after departing from this one.
-class SpinBarrier {
- public:
-  struct Arrival {
-    std::uint32_t epoch;
-    bool flag;
-  };
-  explicit SpinBarrier(int n) : slots_(std::size_t(n)) {}
-  bool wait(int t, bool flag = false) { return depart(t, arrive(t, flag)); }
-
-  Arrival arrive(int t, bool flag) {
-    std::atomic<std::uint32_t>& mine = slots_[std::size_t(t)].word;
-    const std::uint32_t old = mine.load(std::memory_order_relaxed);
-    const std::uint32_t e = ((old >> 2) + 1) & kEpochMask;
-    // seq_cst: the store must be visible before sleepers_ is read (a sleeper
-    // increments sleepers_, then checks the word).
-    mine.store((e << 2) | ((old & 1) << 1) | (flag ? 1 : 0), std::memory_order_seq_cst);
-    if (sleepers_.load(std::memory_order_seq_cst) > 0)
-      syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&mine), FUTEX_WAKE_PRIVATE, INT_MAX, nullptr, nullptr, 0);
-    return {e, flag};
-  }
-
-  // Returns once every other thread has arrived; true if any flag was raised.
-  bool depart(int t, Arrival a) {
-    const std::uint32_t e = a.epoch;
-    bool any = a.flag;
-    for (std::size_t u = 0; u < slots_.size(); ++u) {
-      if (u == std::size_t(t)) continue;
-      std::atomic<std::uint32_t>& theirs = slots_[u].word;
-      // Their epoch is e - 1 (not arrived), e, or e + 1 (arrived, and already at the next barrier).
-      auto arrived = [e](std::uint32_t w) { return ((e - (w >> 2)) & kEpochMask) != 1; };
-      std::uint32_t w = theirs.load(std::memory_order_acquire);
-      for (int spins = 0; !arrived(w) && spins < kSpins; ++spins) {
-        _mm_pause();
-        w = theirs.load(std::memory_order_acquire);
-      }
-      if (!arrived(w)) {
-        sleepers_.fetch_add(1, std::memory_order_seq_cst);
-        while (!arrived(w = theirs.load(std::memory_order_seq_cst)))
-          syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&theirs), FUTEX_WAIT_PRIVATE, w, nullptr, nullptr, 0);
-        sleepers_.fetch_sub(1, std::memory_order_relaxed);
-      }
-      any = any || ((w >> 2) == e ? (w & 1) : (w >> 1) & 1);
-    }
-    return any;
-  }
-
- private:
-  static constexpr int kSpins = 4000;  // pause instructions before sleeping (about 0.1 ms)
-  static constexpr std::uint32_t kEpochMask = (1u << 30) - 1;  // epochs count modulo 2^30
-  struct alignas(64) Slot {
-    std::atomic<std::uint32_t> word{0};  // epoch << 2 | previous flag << 1 | flag; the futex word
-  };
-  std::vector<Slot> slots_;
-  alignas(64) std::atomic<int> sleepers_{0};  // threads asleep on any slot (rarely written)
-  static_assert(sizeof(std::atomic<std::uint32_t>) == sizeof(std::uint32_t) &&
-                    std::atomic<std::uint32_t>::is_always_lock_free,
-                "the futex needs a plain 32-bit word");
-};
-
-// The backend's worker threads: made once, at the first advance() that
-// needs them, and asleep on the gate's futex between advances. run(job)
-// calls job(t) on threads t = 0 .. n-1, the caller being thread 0, and
-// returns when all of them are done. (Plain threads rather than OpenMP, so
-// that ThreadSanitizer sees every edge between them.) A throw from job ends
-// the program (std::terminate, as from an OpenMP region): the other threads
-// would wait at the step barrier for it forever.
-class WorkerPool {
- public:
-  explicit WorkerPool(int n) : gate_(n) {
-    for (int t = 1; t < n; ++t)
-      threads_.emplace_back([this, t] {
-        for (;;) {
-          gate_.wait(t);
-          if (stop_) return;
-          call(*job_, t);
-          gate_.wait(t);
-        }
-      });
-  }
-  ~WorkerPool() {
-    stop_ = true;
-    gate_.wait(0);
-    for (auto& th : threads_) th.join();
-  }
-  WorkerPool(const WorkerPool&) = delete;
-  WorkerPool& operator=(const WorkerPool&) = delete;
-  void run(const std::function<void(int)>& job) {
-    job_ = &job;
-    gate_.wait(0);  // the workers read job_ after this
-    call(job, 0);
-    gate_.wait(0);
-    job_ = nullptr;
-  }
-
- private:
-  static void call(const std::function<void(int)>& job, int t) noexcept { job(t); }
-  SpinBarrier gate_;
-  const std::function<void(int)>* job_ = nullptr;  // written by thread 0 between gates only
-  bool stop_ = false;
-  std::vector<std::thread> threads_;
-};
-
-// Arrays that two threads write side by side start on a cache line (64 B),
-// so that with thread ranges split at multiples of 8 discs no line holds
-// discs of two threads (a line both write every step would bounce between
-// the cores).
-template <class T> struct CacheAligned {
-  using value_type = T;
-  static constexpr std::align_val_t kAlign{64};
-  CacheAligned() = default;
-  template <class U> CacheAligned(const CacheAligned<U>&) {}
-  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlign)); }
-  void deallocate(T* p, std::size_t) { ::operator delete(p, kAlign); }
-  template <class U> bool operator==(const CacheAligned<U>&) const { return true; }
-  template <class U> bool operator!=(const CacheAligned<U>&) const { return false; }
-};
 using Doubles = std::vector<double, CacheAligned<double>>;
-constexpr std::size_t kDiscsPerLine = 64 / sizeof(double);
+constexpr std::size_t kDiscsPerLine = kCacheLine / sizeof(double);
 
 class ReferenceBackend final : public Backend {
  public:
@@ -252,16 +107,16 @@ class ReferenceBackend final : public Backend {
       View in = a, out = b;
       Busy& busy = busy_[0];
       for (std::uint64_t s = 0; s < nsteps; ++s) {
-        const std::uint64_t c0 = __rdtsc();
+        const std::uint64_t c0 = read_ticks();
         const double d2 = first_half(0, n, step_ + s, s > 0, in, out);
-        const std::uint64_t c1 = __rdtsc();
+        const std::uint64_t c1 = read_ticks();
         if (d2 > rebuild_trigger()) rebuild(out);
-        const std::uint64_t c2 = __rdtsc();
+        const std::uint64_t c2 = read_ticks();
         forces(0, n, out, busy.impulses);
         add_impulses(busy.impulses);
         busy.first_half += c1 - c0;
         rebuild_ticks_ += c2 - c1;
-        busy.forces += __rdtsc() - c2;
+        busy.forces += read_ticks() - c2;
         std::swap(in, out);
       }
       final_kick(0, n, in);
@@ -282,30 +137,30 @@ class ReferenceBackend final : public Backend {
         View in = a, out = b;
         Busy& busy = busy_[t];
         for (std::uint64_t s = 0; s < nsteps; ++s) {
-          const std::uint64_t c0 = __rdtsc();
+          const std::uint64_t c0 = read_ticks();
           const bool moved = first_half(lo, hi, step_ + s, s > 0, in, out) > rebuild_trigger();
           const SpinBarrier::Arrival arrival = barrier.arrive(int(t), moved);
-          const std::uint64_t c0e = __rdtsc();
+          const std::uint64_t c0e = read_ticks();
           busy.first_half += c0e - c0;
           if (!moved) forces(inner_[t].lo, inner_[t].hi, out, busy.impulses);
-          const std::uint64_t c0f = __rdtsc();
+          const std::uint64_t c0f = read_ticks();
           busy.forces += c0f - c0e;
           const bool rebuilt = barrier.depart(int(t), arrival);
           if (rebuilt) {  // some thread's discs moved far enough for a rebuild
             busy.impulses.clear();  // of the inner forces, which are computed again below
             barrier.wait(int(t));   // every thread is done with the old list
             if (t == 0) {
-              const std::uint64_t r0 = __rdtsc();
+              const std::uint64_t r0 = read_ticks();
               rebalance();
               rebuild(out);
-              last_rebuild_ticks_ = __rdtsc() - r0;
+              last_rebuild_ticks_ = read_ticks() - r0;
               rebuild_ticks_ += last_rebuild_ticks_;
             }
             barrier.wait(int(t));
             lo = split_[t];
             hi = split_[t + 1];
           }
-          const std::uint64_t c1 = __rdtsc();
+          const std::uint64_t c1 = read_ticks();
           // Every thread spent the rebuild on it, not at the barrier; below 0
           // only if the cores' counters disagree.
           const std::int64_t waited = std::int64_t(c1 - c0f) - std::int64_t(rebuilt ? last_rebuild_ticks_ : 0);
@@ -319,7 +174,7 @@ class ReferenceBackend final : public Backend {
             forces(inner_[t].hi, hi, out, busy.impulses);
           }
           add_impulses(busy.impulses);
-          busy.forces += __rdtsc() - c1;
+          busy.forces += read_ticks() - c1;
           ++busy.steps;
           std::swap(in, out);
         }

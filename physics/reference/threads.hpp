@@ -1,0 +1,199 @@
+// The reference backend's threading: a split-phase spin barrier, the pool of
+// worker threads, cache-line-aligned arrays, a spin-wait pause and a tick
+// counter for the step profile.
+//
+// Platform pieces, each chosen at compile time:
+//   pause        x86: _mm_pause; aarch64: "yield"; else nothing
+//   sleeping     Linux: a futex on the barrier word; else a mutex and a
+//                condition variable
+//   ticks        x86: the time-stamp counter (__rdtsc); else
+//                std::chrono::steady_clock ticks
+// Compiling with -DTRAYSEG_PORTABLE_THREADS=1 forces all three fallbacks
+// (to build and test them on a machine that has the fast ones), e.g.
+//   cmake -S . -B build-portable -G Ninja -DCMAKE_BUILD_TYPE=Release
+//         -DCMAKE_CXX_FLAGS=-DTRAYSEG_PORTABLE_THREADS=1
+// The results do not depend on any of them: they only change how threads
+// wait and how the profile measures time.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <new>
+#include <thread>
+#include <vector>
+
+#if !defined(TRAYSEG_PORTABLE_THREADS)
+#define TRAYSEG_PORTABLE_THREADS 0
+#endif
+
+#if !TRAYSEG_PORTABLE_THREADS && (defined(__x86_64__) || defined(__i386__))
+#define TRAYSEG_HAVE_TSC 1
+#define TRAYSEG_PAUSE_X86 1
+#include <immintrin.h>
+#elif !TRAYSEG_PORTABLE_THREADS && defined(__aarch64__)
+#define TRAYSEG_HAVE_TSC 0
+#define TRAYSEG_PAUSE_AARCH64 1
+#else
+#define TRAYSEG_HAVE_TSC 0
+#endif
+
+#if !TRAYSEG_PORTABLE_THREADS && defined(__linux__)
+#define TRAYSEG_HAVE_FUTEX 1
+#else
+#define TRAYSEG_HAVE_FUTEX 0
+#include <condition_variable>
+#include <mutex>
+#endif
+
+namespace trayseg {
+
+// A hint to the core that this thread is spinning on a memory word.
+inline void cpu_pause() {
+#if defined(TRAYSEG_PAUSE_X86)
+  _mm_pause();
+#elif defined(TRAYSEG_PAUSE_AARCH64)
+  asm volatile("yield" ::: "memory");
+#endif
+}
+
+// A tick counter for timing phases: a fixed fraction of a second per tick,
+// the same on every core (x86's invariant time-stamp counter, or steady_clock).
+// Only differences of two readings mean anything. (ticks)
+inline std::uint64_t read_ticks() {
+#if TRAYSEG_HAVE_TSC
+  return __rdtsc();
+#else
+  return std::uint64_t(std::chrono::steady_clock::now().time_since_epoch().count());
+#endif
+}
+
+// A barrier in which each thread announces its arrival in a cache line of
+// its own and reads the others' lines: on the critical path one line goes
+// from the last arriver's core to each waiter's, and no line is written by
+// two cores (a shared counter would cross between the cores two or three
+// times per barrier; one line from core to core costs about 500 ns on the
+// machines this runs on, `trayseg bench` prints it). Waiters spin for a
+// while (a step takes only tens of microseconds, far less than a futex
+// wake-up), then sleep (futex, or a condition variable), so that a machine
+// with more runnable threads than cores does not lose whole time slices to
+// a spinning waiter.
+//
+// Each arrival may raise a flag; every thread leaves with the OR of all of
+// them. A thread's word holds its arrival count (epoch), the flag it
+// raised and the one of its previous arrival: a faster thread may already
+// have arrived at the next barrier when a slower one reads its word.
+//
+// The barrier can be split: arrive() announces, depart() waits for the
+// others, and between the two a thread may do work that needs nothing the
+// others write before they arrive (a split-phase barrier). A thread is at
+// most one barrier ahead of another: it arrives at the next barrier only
+// after departing from this one.
+class SpinBarrier {
+ public:
+  struct Arrival {
+    std::uint32_t epoch;
+    bool flag;
+  };
+  explicit SpinBarrier(int n) : slots_(std::size_t(n)) {}
+  SpinBarrier(const SpinBarrier&) = delete;
+  SpinBarrier& operator=(const SpinBarrier&) = delete;
+  int size() const { return int(slots_.size()); }
+  bool wait(int t, bool flag = false) { return depart(t, arrive(t, flag)); }
+
+  Arrival arrive(int t, bool flag) {
+    std::atomic<std::uint32_t>& mine = slots_[std::size_t(t)].word;
+    const std::uint32_t old = mine.load(std::memory_order_relaxed);
+    const std::uint32_t e = ((old >> 2) + 1) & kEpochMask;
+    // seq_cst: the store must be visible before sleepers_ is read (a sleeper
+    // increments sleepers_, then checks the word).
+    mine.store((e << 2) | ((old & 1) << 1) | (flag ? 1 : 0), std::memory_order_seq_cst);
+    if (sleepers_.load(std::memory_order_seq_cst) > 0) wake(mine);
+    return {e, flag};
+  }
+
+  // Returns once every other thread has arrived; true if any flag was raised.
+  bool depart(int t, Arrival a) {
+    const std::uint32_t e = a.epoch;
+    bool any = a.flag;
+    for (std::size_t u = 0; u < slots_.size(); ++u) {
+      if (u == std::size_t(t)) continue;
+      std::atomic<std::uint32_t>& theirs = slots_[u].word;
+      std::uint32_t w = theirs.load(std::memory_order_acquire);
+      for (int spins = 0; !arrived(e, w) && spins < kSpins; ++spins) {
+        cpu_pause();
+        w = theirs.load(std::memory_order_acquire);
+      }
+      if (!arrived(e, w)) w = sleep(theirs, e);
+      any = any || ((w >> 2) == e ? (w & 1) : (w >> 1) & 1);
+    }
+    return any;
+  }
+
+ private:
+  // Their epoch is e - 1 (not arrived), e, or e + 1 (arrived, and already at the next barrier).
+  static bool arrived(std::uint32_t e, std::uint32_t w) { return ((e - (w >> 2)) & kEpochMask) != 1; }
+  // Wakes the threads asleep on `word` (threads.cpp); rare, so out of line.
+  void wake(std::atomic<std::uint32_t>& word);
+  // Sleeps until `word` shows an arrival at epoch e; returns the word.
+  std::uint32_t sleep(std::atomic<std::uint32_t>& word, std::uint32_t e);
+
+  static constexpr int kSpins = 4000;  // pauses before sleeping (about 0.1 ms with x86's pause) (1)
+  static constexpr std::uint32_t kEpochMask = (1u << 30) - 1;  // epochs count modulo 2^30
+  struct alignas(64) Slot {
+    std::atomic<std::uint32_t> word{0};  // epoch << 2 | previous flag << 1 | flag; the futex word
+  };
+  std::vector<Slot> slots_;
+  alignas(64) std::atomic<int> sleepers_{0};  // threads asleep on any slot (rarely written)
+#if TRAYSEG_HAVE_FUTEX
+  static_assert(sizeof(std::atomic<std::uint32_t>) == sizeof(std::uint32_t) &&
+                    std::atomic<std::uint32_t>::is_always_lock_free,
+                "the futex needs a plain 32-bit word");
+#else
+  std::mutex mutex_;                 // guards the sleepers' check of a word against a wake-up
+  std::condition_variable woken_;    // every sleeper, whatever slot it waits on
+#endif
+};
+
+// The backend's worker threads: made once and asleep on the gate barrier
+// between runs. run(job) calls job(t) on threads t = 0 .. n-1, the caller
+// being thread 0, and returns when all of them are done. (Plain threads
+// rather than OpenMP, so that ThreadSanitizer sees every edge between
+// them.) A throw from job ends the program (std::terminate, as from an
+// OpenMP region): the other threads would wait at a barrier for it forever.
+class WorkerPool {
+ public:
+  explicit WorkerPool(int n);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+  int size() const { return int(threads_.size()) + 1; }
+  void run(const std::function<void(int)>& job);
+
+ private:
+  static void call(const std::function<void(int)>& job, int t) noexcept { job(t); }
+  SpinBarrier gate_;
+  const std::function<void(int)>* job_ = nullptr;  // written by thread 0 between gates only
+  bool stop_ = false;
+  std::vector<std::thread> threads_;
+};
+
+// Arrays that two threads write side by side start on a cache line (64 B),
+// so that with thread ranges split at multiples of a line no line holds
+// elements of two threads (a line both write every step would bounce
+// between the cores).
+constexpr std::size_t kCacheLine = 64;  // (bytes)
+template <class T> struct CacheAligned {
+  using value_type = T;
+  static constexpr std::align_val_t kAlign{kCacheLine};
+  CacheAligned() = default;
+  template <class U> CacheAligned(const CacheAligned<U>&) {}
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlign)); }
+  void deallocate(T* p, std::size_t) { ::operator delete(p, kAlign); }
+  template <class U> bool operator==(const CacheAligned<U>&) const { return true; }
+  template <class U> bool operator!=(const CacheAligned<U>&) const { return false; }
+};
+
+}  // namespace trayseg
