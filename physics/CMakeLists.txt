@@ -5,6 +5,8 @@ add_library(trayseg_physics STATIC
   box2d/box2d_backend.cpp
   reference/neighbor_list.cpp
   reference/reference_backend.cpp
+  reference/reference_lists.cpp
+  reference/reference_state.cpp
   reference/threads.cpp
   setup/packing.cpp
 )

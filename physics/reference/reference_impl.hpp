@@ -1,0 +1,115 @@
+// The reference backend's class, for the reference's own sources:
+// reference_backend.cpp (the step), reference_lists.cpp (renumbering, the
+// neighbour list and the thread split) and reference_state.cpp (reading,
+// checkpoints, diagnostics). Others make one with make_reference_backend().
+#pragma once
+
+#include "physics/backend.hpp"
+#include "physics/model/tray_bath.hpp"
+#include "physics/reference/neighbor_list.hpp"
+#include "physics/reference/reference_backend.hpp"
+#include "physics/reference/threads.hpp"
+#include "physics/reference/tick_histogram.hpp"
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace trayseg {
+
+using Doubles = std::vector<double, CacheAligned<double>>;
+constexpr std::size_t kDiscsPerLine = kCacheLine / sizeof(double);
+
+class ReferenceBackend final : public Backend {
+ public:
+  ReferenceBackend(const Model& m, const DiscState& init, const ReferenceOptions& opt);
+
+  std::string name() const override { return "reference"; }
+  int threads() const override { return threads_; }
+  std::uint64_t step_count() const override { return step_; }
+  const Model& model() const override { return m_; }
+  void set_fixed(std::size_t disc, bool f) override;
+  void read_state(DiscState& out) const override;
+  void advance(std::uint64_t nsteps) override;
+  std::vector<PhaseTime> profile() const override;
+  std::vector<std::uint8_t> save() const override;
+  void restore(const std::vector<std::uint8_t>& blob) override;
+  Diagnostics take_diagnostics() override;
+  double max_overlap() const override;
+
+ private:
+  // One buffer of positions and velocities.
+  struct View {
+    double *x, *y, *vx, *vy;
+  };
+  static View view(Doubles& x, Doubles& y, Doubles& vx, Doubles& vy) {
+    return {x.data(), y.data(), vx.data(), vy.data()};
+  }
+  View current() { return view(x_, y_, vx_, vy_); }
+  double rebuild_trigger() const { return 0.25 * opt_.skin * opt_.skin; }  // (skin/2)^2 (cm^2)
+
+  // Wall and fixed-disc forces of one step (dyn), kept until the step's
+  // forces are final and then added to the impulses as f dt: forces that
+  // are computed again after a rebuild must not count twice.
+  struct Impulse {
+    enum Kind : std::uint32_t { Bottom, Top, Fixed } kind;
+    std::uint32_t disc;
+    double fx, fy;  // Bottom, Top: fx is the wall's force on the disc along its normal
+  };
+
+  // The step (reference_backend.cpp).
+  double first_half(std::size_t lo, std::size_t hi, std::uint64_t step, bool pending, View in, View out);
+  void forces(std::size_t lo, std::size_t hi, View s, std::vector<Impulse>& out);
+  void force_on(std::size_t i, View s, std::vector<Impulse>& impulses);
+  void add_impulses(std::vector<Impulse>& list);
+  void final_kick(std::size_t lo, std::size_t hi, View s);
+  void compute_forces_serial();
+
+  // The list and the thread split (reference_lists.cpp).
+  void rebuild(View s);
+  void sort_spatially(View s);
+  void build_list();
+  void rebalance();
+
+  Model m_;
+  ReferenceOptions opt_;
+  TrayBath bath_;
+  Doubles x_, y_, vx_, vy_;      // state at the current step (cm, cm/s)
+  Doubles xn_, yn_, vxn_, vyn_;  // the second buffer, written by the next step
+  Doubles fx_, fy_, radius_, x0_, y0_;
+  Doubles wall_bottom_, wall_top_, fixed_ix_, fixed_iy_;  // impulses (dyn s)
+  std::vector<std::uint8_t> species_, fixed_;
+  std::vector<std::uint32_t> id_;    // internal index -> the caller's disc number
+  std::vector<std::uint32_t> slot_;  // the caller's disc number -> internal index
+  double inv_mass_[kSpeciesCount];        // 1/M (1/g)
+  double pair_gm_[kSpeciesCount][kSpeciesCount];  // gamma_n m_eff (g/s)
+  double wall_gm_[kSpeciesCount];         // same against a wall or fixed disc (g/s)
+  NeighborList nl_;
+  int threads_ = 1;                  // worker threads actually used
+  std::vector<std::size_t> split_;   // thread t owns discs [split_[t], split_[t+1])
+  struct Range {
+    std::size_t lo = 0, hi = 0;
+  };
+  std::vector<Range> inner_;         // thread t's inner discs [lo, hi): no neighbour of another thread's
+  static constexpr double kDiscWork = 4.0;  // cost of a disc's own update, in neighbour entries (1)
+  std::vector<double> share_;        // fraction of the work each thread gets (1)
+  std::vector<double> range_work_;   // work of each thread's range per step (neighbour entries)
+  struct alignas(64) Busy {          // cache lines of each thread's own
+    // Time stamp counter ticks since the backend was made (profile() reads them):
+    std::uint64_t first_half = 0, forces = 0;
+    std::uint64_t wait = 0;          // at the step barrier, rebuilds excluded
+    TickHistogram wait_steps;        // the same, step by step
+    std::uint64_t working() const { return first_half + forces; }
+    // For rebalance(): ticks working at the last split, and steps since it.
+    std::uint64_t working_at_split = 0, steps = 0;
+    std::vector<Impulse> impulses;   // of this step's forces so far
+  };
+  std::vector<Busy> busy_;
+  std::uint64_t step_ = 0, diag_step_ = 0;
+  std::uint64_t profiled_steps_ = 0, rebuild_ticks_ = 0;  // for profile() (steps, ticks)
+  std::uint64_t last_rebuild_ticks_ = 0;                  // written by thread 0 before the barrier after it
+  std::unique_ptr<WorkerPool> pool_;  // threads_ - 1 workers, made at the first threaded advance()
+};
+
+}  // namespace trayseg
