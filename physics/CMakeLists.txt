@@ -7,6 +7,7 @@ add_library(trayseg_physics STATIC
   reference/reference_backend.cpp
   reference/reference_lists.cpp
   reference/reference_state.cpp
+  reference/step_profile.cpp
   reference/threads.cpp
   setup/packing.cpp
 )

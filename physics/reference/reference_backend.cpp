@@ -34,7 +34,7 @@ ReferenceBackend::ReferenceBackend(const Model& m, const DiscState& init, const 
   const std::size_t n = init.size();
   threads_ = std::max(1, std::min<int>(opt.threads, int(n / 64) + 1));
   share_.assign(std::size_t(threads_), 1.0 / threads_);
-  busy_.resize(std::size_t(threads_));
+  workers_.resize(std::size_t(threads_));
   x_.assign(init.x.begin(), init.x.end());
   y_.assign(init.y.begin(), init.y.end());
   vx_.assign(init.vx.begin(), init.vx.end());
@@ -60,93 +60,24 @@ ReferenceBackend::ReferenceBackend(const Model& m, const DiscState& init, const 
   compute_forces_serial();
 }
 
+// A block of steps, on one thread or on threads_: each thread owns a range
+// of discs (split_), which changes only at a neighbour-list rebuild, and
+// runs the whole block on it (run_block), meeting the others once per step.
 void ReferenceBackend::advance(std::uint64_t nsteps) {
   if (nsteps == 0) return;
-  const std::size_t n = x_.size();
-  const int nthreads = threads_;
   // Two buffers of positions and velocities: step k reads one and writes
   // the other, so the forces of step k (which read the written buffer)
   // never race with the moves of step k + 1 (which write the first one):
   // one barrier per step is enough.
   const View a = view(x_, y_, vx_, vy_), b = view(xn_, yn_, vxn_, vyn_);
-  if (nthreads == 1) {
-    View in = a, out = b;
-    Busy& busy = busy_[0];
-    for (std::uint64_t s = 0; s < nsteps; ++s) {
-      const std::uint64_t c0 = read_ticks();
-      const double d2 = first_half(0, n, step_ + s, s > 0, in, out);
-      const std::uint64_t c1 = read_ticks();
-      if (d2 > rebuild_trigger()) rebuild(out);
-      const std::uint64_t c2 = read_ticks();
-      forces(0, n, out, busy.impulses);
-      add_impulses(busy.impulses);
-      busy.first_half += c1 - c0;
-      rebuild_ticks_ += c2 - c1;
-      busy.forces += read_ticks() - c2;
-      std::swap(in, out);
-    }
-    final_kick(0, n, in);
+  if (threads_ == 1) {
+    run_block(0, nsteps, a, b);
   } else {
-    // The workers run the whole block; each thread owns a range of
-    // discs, which changes only at a neighbour-list rebuild. A step:
-    // the first half of its discs; arrive at the barrier; the forces on
-    // its inner discs (their neighbours are all its own, see build_list);
-    // depart, i.e. wait for the others' first halves; the forces on its
-    // outer discs. Time one thread is late is thus absorbed by the
-    // others' inner forces. If the barrier calls for a rebuild, the
-    // inner forces computed before it are computed again after it.
-    SpinBarrier barrier(nthreads);
-    if (!pool_) pool_ = std::make_unique<WorkerPool>(nthreads);
-    pool_->run([&](int thread) {
-      const std::size_t t = std::size_t(thread);
-      std::size_t lo = split_[t], hi = split_[t + 1];
-      View in = a, out = b;
-      Busy& busy = busy_[t];
-      for (std::uint64_t s = 0; s < nsteps; ++s) {
-        const std::uint64_t c0 = read_ticks();
-        const bool moved = first_half(lo, hi, step_ + s, s > 0, in, out) > rebuild_trigger();
-        const SpinBarrier::Arrival arrival = barrier.arrive(int(t), moved);
-        const std::uint64_t c0e = read_ticks();
-        busy.first_half += c0e - c0;
-        if (!moved) forces(inner_[t].lo, inner_[t].hi, out, busy.impulses);
-        const std::uint64_t c0f = read_ticks();
-        busy.forces += c0f - c0e;
-        const bool rebuilt = barrier.depart(int(t), arrival);
-        if (rebuilt) {  // some thread's discs moved far enough for a rebuild
-          busy.impulses.clear();  // of the inner forces, which are computed again below
-          barrier.wait(int(t));   // every thread is done with the old list
-          if (t == 0) {
-            const std::uint64_t r0 = read_ticks();
-            rebalance();
-            rebuild(out);
-            last_rebuild_ticks_ = read_ticks() - r0;
-            rebuild_ticks_ += last_rebuild_ticks_;
-          }
-          barrier.wait(int(t));
-          lo = split_[t];
-          hi = split_[t + 1];
-        }
-        const std::uint64_t c1 = read_ticks();
-        // Every thread spent the rebuild on it, not at the barrier; below 0
-        // only if the cores' counters disagree.
-        const std::int64_t waited = std::int64_t(c1 - c0f) - std::int64_t(rebuilt ? last_rebuild_ticks_ : 0);
-        const std::uint64_t wait = std::uint64_t(std::max<std::int64_t>(0, waited));
-        busy.wait += wait;
-        busy.wait_steps.add(wait);
-        if (rebuilt) {
-          forces(lo, hi, out, busy.impulses);
-        } else {
-          forces(lo, inner_[t].lo, out, busy.impulses);
-          forces(inner_[t].hi, hi, out, busy.impulses);
-        }
-        add_impulses(busy.impulses);
-        busy.forces += read_ticks() - c1;
-        ++busy.steps;
-        std::swap(in, out);
-      }
-      barrier.wait(int(t));  // the others' last forces read this thread's velocities
-      final_kick(lo, hi, in);
-    });
+    if (!pool_) {
+      pool_ = std::make_unique<WorkerPool>(threads_);
+      barrier_ = std::make_unique<SpinBarrier>(threads_);
+    }
+    pool_->run([&](int t) { run_block(std::size_t(t), nsteps, a, b); });
   }
   if (nsteps % 2 == 1) {  // the state is in the second buffer: make it the first
     std::swap(x_, xn_); std::swap(y_, yn_); std::swap(vx_, vxn_); std::swap(vy_, vyn_);
@@ -155,23 +86,93 @@ void ReferenceBackend::advance(std::uint64_t nsteps) {
   profiled_steps_ += nsteps;
 }
 
-std::vector<Backend::PhaseTime> ReferenceBackend::profile() const {
-  if (profiled_steps_ == 0) return {};
-  double fh = 0, f = 0, w = 0;
-  TickHistogram waits;
-  for (const Busy& b : busy_) {
-    fh += double(b.first_half);
-    f += double(b.forces);
-    w += double(b.wait);
-    waits.merge(b.wait_steps);
+// Thread t's part of a block: its steps, then the block's last kick.
+void ReferenceBackend::run_block(std::size_t t, std::uint64_t nsteps, View a, View b) {
+  Stopwatch clock;
+  View in = a, out = b;
+  for (std::uint64_t s = 0; s < nsteps; ++s) {
+    step(t, step_ + s, s > 0, in, out, clock);
+    std::swap(in, out);
   }
-  const double per = 1.0 / (double(profiled_steps_) * double(threads_));
-  std::vector<PhaseTime> p = {{"kick, drift, drag and noise", fh * per}, {"contact forces", f * per}};
-  if (threads_ > 1)
-    p.push_back({"waiting at the step barrier", w * per, waits.quantile(0.5), waits.quantile(0.9), waits.quantile(0.99)});
-  // One thread rebuilds while the others wait: the phases add up to a step.
-  p.push_back({"neighbour-list rebuilds (one thread)", double(rebuild_ticks_) / double(profiled_steps_)});
-  return p;
+  StepProfile& time = workers_[t].time;
+  sync(t);  // the others' last forces read this thread's velocities
+  clock.stamp(time.wait);
+  final_kick(split_[t], split_[t + 1], in);
+  clock.stamp(time.final_kick);
+}
+
+// One step of thread t's discs, from state `in` to `out`, phase by phase.
+// On one thread the barrier is no barrier (arrive, depart and sync cost a
+// branch), its inner discs are all of them and the outer ones none.
+void ReferenceBackend::step(std::size_t t, std::uint64_t step, bool pending, View in, View out,
+                            Stopwatch& clock) {
+  Worker& w = workers_[t];
+  StepProfile& time = w.time;
+  // 1. B A O A of its discs; arrive at the step barrier, calling for a
+  // rebuild if they moved far enough.
+  const bool moved = first_half(split_[t], split_[t + 1], step, pending, in, out) > rebuild_trigger();
+  const SpinBarrier::Arrival arrival = arrive(t, moved);
+  clock.stamp(time.first_half);
+  // 2. The forces on its inner discs, whose neighbours are all its own
+  // (build_list): time another thread is late is spent here, not waiting.
+  if (!moved) forces(inner_[t].lo, inner_[t].hi, out, w.impulses);
+  clock.stamp(time.inner_forces);
+  // 3. Depart: wait for the others' first halves. If any thread called for
+  // a rebuild, the list is rebuilt and the inner forces are done again.
+  const bool rebuilt = depart(t, arrival);
+  if (rebuilt) rebuild_together(t, out);
+  // Every thread spent the rebuild on it, not waiting; the rebuild's ticks
+  // exceed the interval only if the cores' counters disagree.
+  const std::uint64_t interval = clock.lap(), rebuild = rebuilt ? last_rebuild_ticks_ : 0;
+  const std::uint64_t wait = interval > rebuild ? interval - rebuild : 0;
+  time.wait += wait;
+  time.wait_steps.add(wait);
+  // 4. The forces on its outer discs (all of them after a rebuild).
+  const std::size_t lo = split_[t], hi = split_[t + 1];
+  if (rebuilt) {
+    forces(lo, hi, out, w.impulses);
+  } else {
+    forces(lo, inner_[t].lo, out, w.impulses);
+    forces(inner_[t].hi, hi, out, w.impulses);
+  }
+  clock.stamp(time.outer_forces);
+  // 5. The step's forces are final: add its wall and held-disc forces to the impulses.
+  add_impulses(w.impulses);
+  clock.stamp(time.impulses);
+  ++w.steps;
+}
+
+// A rebuild called for at the step barrier: each thread drops the impulses
+// of its inner forces (computed again after it), and thread 0 re-splits the
+// discs and rebuilds the list while the others wait.
+void ReferenceBackend::rebuild_together(std::size_t t, View s) {
+  workers_[t].impulses.clear();
+  sync(t);  // every thread is done with the old list
+  if (t == 0) {
+    const std::uint64_t r0 = read_ticks();
+    rebalance();
+    rebuild(s);
+    last_rebuild_ticks_ = read_ticks() - r0;
+    workers_[0].time.rebuild += last_rebuild_ticks_;
+  }
+  sync(t);
+}
+
+// The step barrier, or nothing to wait for on one thread.
+SpinBarrier::Arrival ReferenceBackend::arrive(std::size_t t, bool flag) {
+  return barrier_ ? barrier_->arrive(int(t), flag) : SpinBarrier::Arrival{0, flag};
+}
+bool ReferenceBackend::depart(std::size_t t, SpinBarrier::Arrival a) {
+  return barrier_ ? barrier_->depart(int(t), a) : a.flag;
+}
+void ReferenceBackend::sync(std::size_t t) {
+  if (barrier_) barrier_->wait(int(t));
+}
+
+std::vector<Backend::PhaseTime> ReferenceBackend::profile() const {
+  StepProfile sum;
+  for (const Worker& w : workers_) sum += w.time;
+  return phase_times(sum, threads_, profiled_steps_);
 }
 
 // B (kick), A (drift), O (drag and noise), A (drift) for discs [lo, hi).

@@ -4,7 +4,6 @@
 #pragma once
 
 #include "physics/backend.hpp"
-#include "physics/reference/reference_backend.hpp"
 
 #include <memory>
 

@@ -8,8 +8,8 @@
 #include "physics/model/tray_bath.hpp"
 #include "physics/reference/neighbor_list.hpp"
 #include "physics/reference/reference_backend.hpp"
+#include "physics/reference/step_profile.hpp"
 #include "physics/reference/threads.hpp"
-#include "physics/reference/tick_histogram.hpp"
 
 #include <cstdint>
 #include <memory>
@@ -59,6 +59,12 @@ class ReferenceBackend final : public Backend {
   };
 
   // The step (reference_backend.cpp).
+  void run_block(std::size_t t, std::uint64_t nsteps, View a, View b);
+  void step(std::size_t t, std::uint64_t step, bool pending, View in, View out, Stopwatch& clock);
+  void rebuild_together(std::size_t t, View s);
+  SpinBarrier::Arrival arrive(std::size_t t, bool flag);
+  bool depart(std::size_t t, SpinBarrier::Arrival a);
+  void sync(std::size_t t);
   double first_half(std::size_t lo, std::size_t hi, std::uint64_t step, bool pending, View in, View out);
   void forces(std::size_t lo, std::size_t hi, View s, std::vector<Impulse>& out);
   void force_on(std::size_t i, View s, std::vector<Impulse>& impulses);
@@ -95,21 +101,18 @@ class ReferenceBackend final : public Backend {
   static constexpr double kDiscWork = 4.0;  // cost of a disc's own update, in neighbour entries (1)
   std::vector<double> share_;        // fraction of the work each thread gets (1)
   std::vector<double> range_work_;   // work of each thread's range per step (neighbour entries)
-  struct alignas(64) Busy {          // cache lines of each thread's own
-    // Time stamp counter ticks since the backend was made (profile() reads them):
-    std::uint64_t first_half = 0, forces = 0;
-    std::uint64_t wait = 0;          // at the step barrier, rebuilds excluded
-    TickHistogram wait_steps;        // the same, step by step
-    std::uint64_t working() const { return first_half + forces; }
+  struct alignas(kCacheLine) Worker {  // cache lines of each thread's own
+    StepProfile time;                // where its steps went (ticks), for profile() and rebalance()
     // For rebalance(): ticks working at the last split, and steps since it.
     std::uint64_t working_at_split = 0, steps = 0;
     std::vector<Impulse> impulses;   // of this step's forces so far
   };
-  std::vector<Busy> busy_;
+  std::vector<Worker> workers_;
   std::uint64_t step_ = 0, diag_step_ = 0;
-  std::uint64_t profiled_steps_ = 0, rebuild_ticks_ = 0;  // for profile() (steps, ticks)
-  std::uint64_t last_rebuild_ticks_ = 0;                  // written by thread 0 before the barrier after it
-  std::unique_ptr<WorkerPool> pool_;  // threads_ - 1 workers, made at the first threaded advance()
+  std::uint64_t profiled_steps_ = 0;      // steps since the backend was made, for profile() (steps)
+  std::uint64_t last_rebuild_ticks_ = 0;  // written by thread 0 before the barrier after it (ticks)
+  std::unique_ptr<WorkerPool> pool_;      // threads_ - 1 workers, made at the first threaded advance()
+  std::unique_ptr<SpinBarrier> barrier_;  // the step barrier, made with them; none on one thread
 };
 
 }  // namespace trayseg

@@ -131,8 +131,8 @@ void ReferenceBackend::rebalance() {
   std::vector<double> speed(nt, 0.0);
   double sum = 0;
   for (std::size_t t = 0; t < nt; ++t) {
-    const Busy& b = busy_[t];
-    const std::uint64_t ticks = b.working() - b.working_at_split;
+    const Worker& b = workers_[t];
+    const std::uint64_t ticks = b.time.working() - b.working_at_split;
     if (b.steps == 0 || ticks == 0 || range_work_[t] <= 0) return;  // nothing measured yet
     speed[t] = range_work_[t] * double(b.steps) / double(ticks);
     sum += speed[t];
@@ -140,8 +140,8 @@ void ReferenceBackend::rebalance() {
   for (std::size_t t = 0; t < nt; ++t) {
     // Half-way to the measured shares, and no thread below a quarter of an even share.
     share_[t] = std::max(0.25 / double(nt), 0.5 * share_[t] + 0.5 * speed[t] / sum);
-    busy_[t].working_at_split = busy_[t].working();
-    busy_[t].steps = 0;
+    workers_[t].working_at_split = workers_[t].time.working();
+    workers_[t].steps = 0;
   }
   const double total = std::accumulate(share_.begin(), share_.end(), 0.0);
   for (double& f : share_) f /= total;
