@@ -1,5 +1,6 @@
 // The same scenario and seed give the same bits on 1, 2 and 3 threads (993
 // discs: two threads own about 497 and 496 of them).
+#include "physics/reference/threads.hpp"
 #include "physics/reference/tick_histogram.hpp"
 #include "helpers.hpp"
 #include "app/setup/initial_state.hpp"
@@ -83,16 +84,23 @@ TEST(Determinism, HeldDiscForcesDoNotDependOnThreadCount) {
 }
 
 // The reference times its phases for `trayseg bench`: every phase of a
-// step is named, and each took time (the run rebuilds its list).
+// step is named, each took time (the run rebuilds its list), and together
+// they account for the steps' time: per thread, and the rebuilds (which one
+// thread does while the others wait) once. Nothing a step does is left out
+// or counted twice; only starting and ending the block (the worker pool's
+// gate) lie outside them.
 TEST(Determinism, ReferenceProfileNamesEachPhaseOfAStep) {
   const Scenario s = load_scenario(std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml", {});
   const DiscState init = build_initial_state(s);
   for (int threads : {1, 2}) {
     auto b = make_backend(s, init, threads);
     EXPECT_TRUE(b->profile().empty()) << "no step yet";
-    b->advance(6000);
+    const std::uint64_t steps = 6000, t0 = read_ticks();
+    b->advance(steps);
+    const double measured = double(read_ticks() - t0);  // the profile's ticks
     const auto p = b->profile();
     std::vector<std::string> names;
+    double sum = 0;  // ticks per step
     for (const auto& ph : p) {
       names.push_back(ph.phase);
       if (ph.phase == "waiting at the step barrier") {  // the one phase with a per-step distribution
@@ -103,8 +111,14 @@ TEST(Determinism, ReferenceProfileNamesEachPhaseOfAStep) {
         EXPECT_GT(ph.ticks_per_step, 0.0) << ph.phase;
         EXPECT_EQ(ph.p99, 0.0) << ph.phase;
       }
-      EXPECT_GE(ph.ticks_per_step, 0.0) << ph.phase;
+      sum += ph.ticks_per_step;
     }
+    // The phases lie inside the call: at most its ticks (0.2% more: the
+    // cores' counters may differ slightly), and within 10% below (a worker
+    // woken late at the gate; they came within 0.6% in runs on a loaded
+    // two-core machine).
+    EXPECT_GT(sum * double(steps), 0.9 * measured) << "threads " << threads;
+    EXPECT_LT(sum * double(steps), 1.002 * measured) << "threads " << threads;
     std::vector<std::string> want = {"kick, drift, drag and noise", "contact forces"};
     if (threads > 1) want.push_back("waiting at the step barrier");
     want.push_back("neighbour-list rebuilds (one thread)");
