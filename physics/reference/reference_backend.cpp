@@ -101,16 +101,15 @@ void ReferenceBackend::run_block(std::size_t t, std::uint64_t nsteps, View a, Vi
   clock.stamp(time.final_kick);
 }
 
-// One step of thread t's discs, from state `in` to `out`, phase by phase.
+// Step k of thread t's discs, from state `in` to `out`, phase by phase.
 // On one thread the barrier is no barrier (arrive, depart and sync cost a
 // branch), its inner discs are all of them and the outer ones none.
-void ReferenceBackend::step(std::size_t t, std::uint64_t step, bool pending, View in, View out,
-                            Stopwatch& clock) {
+void ReferenceBackend::step(std::size_t t, std::uint64_t k, bool pending, View in, View out, Stopwatch& clock) {
   Worker& w = workers_[t];
   StepProfile& time = w.time;
   // 1. B A O A of its discs; arrive at the step barrier, calling for a
   // rebuild if they moved far enough.
-  const bool moved = first_half(split_[t], split_[t + 1], step, pending, in, out) > rebuild_trigger();
+  const bool moved = first_half(split_[t], split_[t + 1], k, pending, in, out) > rebuild_trigger();
   const SpinBarrier::Arrival arrival = arrive(t, moved);
   clock.stamp(time.first_half);
   // 2. The forces on its inner discs, whose neighbours are all its own

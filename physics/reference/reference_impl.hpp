@@ -60,7 +60,7 @@ class ReferenceBackend final : public Backend {
 
   // The step (reference_backend.cpp).
   void run_block(std::size_t t, std::uint64_t nsteps, View a, View b);
-  void step(std::size_t t, std::uint64_t step, bool pending, View in, View out, Stopwatch& clock);
+  void step(std::size_t t, std::uint64_t k, bool pending, View in, View out, Stopwatch& clock);
   void rebuild_together(std::size_t t, View s);
   SpinBarrier::Arrival arrive(std::size_t t, bool flag);
   bool depart(std::size_t t, SpinBarrier::Arrival a);

@@ -1,7 +1,7 @@
 // The reference backend's neighbour list and thread split: renumbering the
 // discs into bands along x, building the list, splitting the discs among
-// threads by their measured speed. Done at rebuilds only (every hundred
-// steps or so), by one thread while the others wait.
+// threads by their measured speed. Done at rebuilds only (once a disc has
+// moved half the skin), by one thread while the others wait.
 #include "physics/reference/reference_impl.hpp"
 
 #include <algorithm>
@@ -10,6 +10,7 @@
 
 namespace trayseg {
 
+// Wraps x into [0, Lx), renumbers the discs and builds the list from state s.
 void ReferenceBackend::rebuild(View s) {
   const std::size_t n = x_.size();
   for (std::size_t i = 0; i < n; ++i) {
