@@ -327,7 +327,8 @@ int accuracy_command(const AccuracyOptions& o) {
   // Input checks before any work.
   Study st(o, o.out.empty() ? fs::path("runs/accuracy") : fs::path(o.out));
   try {
-    st.scene = load_for_output(o.scenario, o.overrides, st.out, o.force);
+    st.scene = load_for_output(o.scenario, o.overrides, st.out, o.force, /*out_given=*/!o.out.empty(),
+                               ResourceOptions{1, {}, /*runs=*/false, 0});
   } catch (const ScenarioError& e) {
     return bad(e.what());
   }

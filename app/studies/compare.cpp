@@ -94,7 +94,8 @@ int prepare(const CompareOptions& o, Plan& p) {
       throw ScenarioError("--threshold " + exact_number(o.threshold) + ": must be a positive number (D_b)");
     if (!(o.overlay_speedup > 0) || !std::isfinite(o.overlay_speedup))
       throw ScenarioError("--overlay-speedup " + exact_number(o.overlay_speedup) + ": must be > 0");
-    p.s = load_for_output(o.scenario, o.overrides, p.out, o.force);
+    p.s = load_for_output(o.scenario, o.overrides, p.out, o.force, /*out_given=*/!o.out.empty(),
+                          ResourceOptions{1, {"reference", "box2d"}, true, 0});
     p.steps = compare_steps(p.s, o.same_step);
     // Both backends from the same file and overrides, each at its step.
     auto with = [&](const std::string& backend) {

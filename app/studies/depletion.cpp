@@ -187,7 +187,8 @@ int depletion_command(const DepletionOptions& o) {
     if (!(o.equilibrate >= 0)) throw ScenarioError("--equilibrate: must be >= 0 (s)");
     if (o.blocks < 2) throw ScenarioError("--blocks: must be >= 2");
     gaps = parse_gaps(o.gaps);
-    s = load_for_output(o.scenario, o.overrides, out, o.force);
+    s = load_for_output(o.scenario, o.overrides, out, o.force, /*out_given=*/!o.out.empty(),
+                        ResourceOptions{1, {}, /*runs=*/false, 0});
     // Refuse bad gaps before any work: the largest must leave room on the tray.
     (void)build_fixed_pair_state(s, gaps.back());
   } catch (const ScenarioError& e) {

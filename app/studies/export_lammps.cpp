@@ -538,7 +538,8 @@ int export_lammps_command(const ExportLammpsOptions& o) {
   DiscState init;
   LammpsDeck deck;
   try {
-    s = load_for_output(o.scenario, o.overrides, out, o.force);
+    s = load_for_output(o.scenario, o.overrides, out, o.force, /*out_given=*/!o.out.empty(),
+                        ResourceOptions{1, {}, /*runs=*/false, 0});
     // What can be refused from the scenario alone is refused before the
     // (possibly slow) packing of the initial state.
     check_lammps_exportable(s, DiscState{});
