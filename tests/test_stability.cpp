@@ -28,7 +28,7 @@ TEST(Stability, HardCasesMeetTheirExpectations) {
   o.progress = false;
   o.only = "impact-200,squeeze-wall,seam-corners,dt-,box2d-coarse-dt,overlap-input,mid-run";
   const std::vector<Row> rows = run_cases(o);
-  ASSERT_EQ(rows.size(), 18u);
+  ASSERT_EQ(rows.size(), 19u);
   std::map<std::string, const Row*> by;
   for (const auto& r : rows) {
     std::printf("measured: %s %s (%s): %s, t %.4g s, max overlap %.4g D (bound %.4g), E_max/E0 %.3g\n",
@@ -54,9 +54,14 @@ TEST(Stability, HardCasesMeetTheirExpectations) {
   EXPECT_EQ(coarse->status, "stopped");
   EXPECT_NE(coarse->message.find("likely cause: dt too large for this density"), std::string::npos) << coarse->message;
   EXPECT_NE(coarse->message.find("try run.dt ="), std::string::npos) << coarse->message;
-  const Row* box = by.at("box2d-coarse-dt box2d box2d dt=0.01 it=8 sub=1");
+  // Box2D too coarse for 200 cm/s impacts is stopped with the cause and the fix.
+  const Row* box = by.at("impact-200 box2d box2d dt=0.004 it=8 sub=1");
   EXPECT_EQ(box->status, "stopped");
   EXPECT_NE(box->message.find("too coarse"), std::string::npos) << box->message;
+  // A step that does not resolve the drive (1e-2 s: 8.3 steps per period) is refused.
+  const Row* drive = by.at("box2d-coarse-dt box2d box2d dt=1e-2");
+  EXPECT_EQ(drive->status, "refused");
+  EXPECT_NE(drive->message.find("does not resolve the drive"), std::string::npos) << drive->message;
   EXPECT_NE(by.at("dt-above-limit reference dt=0.000561318")->message.find("above the stability limit"),
             std::string::npos);
   EXPECT_NE(by.at("overlap-input-0.6 reference dt=6e-06")->message.find("overlaps disc 1"), std::string::npos);

@@ -152,7 +152,9 @@ std::vector<Case> cases() {
                  push_disc(d, s, 1, 30, small_d / 2 + gap, 0, -v);
                  return d;
                },
-               {}, 0, {{"reference", {}, "ok"}, {"box2d", {"box2d.dt=1e-3"}, "ok"}},
+               {}, 0,
+               // Box2D at 4e-3 s finds the contacts a Step late, 0.8 cm deep.
+               {{"reference", {}, "ok"}, {"box2d", {"box2d.dt=1e-3"}, "ok"}, {"box2d", {"box2d.dt=4e-3"}, "any"}},
                1.1 * std::max({law_overlap(200, Mb / 2, kn, big_d), law_overlap(200, Mb * Ms / (Mb + Ms), kn, small_d),
                                law_overlap(200, Ms / 2, kn, small_d), law_overlap(200, Mb, kn, big_d),
                                law_overlap(200, Ms, kn, small_d)})});
@@ -201,8 +203,10 @@ std::vector<Case> cases() {
                  "", {"run.dt=" + fmt(f * limit, "%.6g")}, 2.0, 1e-3, {}, {}, 0, {{"reference", {}, "any"}}});
   c.push_back({"dt-above-limit", "the reference at 1.1 x its stability limit: refused before it runs", "",
                {"run.dt=" + fmt(1.1 * limit, "%.6g")}, 0.1, 1e-3, {}, {}, 0, {{"reference", {}, "refused"}}});
+  // 4e-3 s is the coarsest step that resolves the 12 Hz drive (20 steps per
+  // period); 1e-2 s does not and is refused.
   c.push_back({"box2d-coarse-dt", "Box2D at dt = 4e-3 s and 1e-2 s on the stripes point", "", {}, 2.0, 1e-3, {}, {}, 0,
-               {{"box2d", {"box2d.dt=4e-3"}, "any"}, {"box2d", {"box2d.dt=1e-2"}, "any"}}});
+               {{"box2d", {"box2d.dt=4e-3"}, "any"}, {"box2d", {"box2d.dt=1e-2"}, "refused"}}});
   // Overlapping input: above the run's 0.5 D guard (refused), below it (run).
   for (const double ov : {0.6, 0.3}) {
     const bool refused = ov > 0.5;
@@ -277,8 +281,11 @@ Row run_variant(const Case& c, const Variant& v, bool quick) {
     row.wall_seconds = std::chrono::duration<double>(clock::now() - t0).count();
     return row;
   };
-  for (const auto& kv : sets)
-    if (kv.rfind("run.dt=", 0) == 0) row.setting = "dt=" + kv.substr(7);
+  // What a refused scenario asked for (the label below needs it loaded).
+  for (const auto& kv : sets) {
+    if (kv.rfind("run.dt=", 0) == 0 && v.backend == "reference") row.setting = "dt=" + kv.substr(7);
+    if (kv.rfind("box2d.dt=", 0) == 0 && v.backend == "box2d") row.setting = "box2d dt=" + kv.substr(9);
+  }
   Scenario s;
   DiscState init;
   try {
@@ -398,7 +405,7 @@ int stability_command(const Options& o) {
     }
   }
   try {
-    check_output_folder(out, o.force);
+    check_output_folder(out, o.force, /*out_given=*/!o.out.empty());
   } catch (const ScenarioError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
