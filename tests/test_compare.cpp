@@ -43,7 +43,8 @@ const std::string kStripes = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/strip
 // The stripes scenario on a 10 x 10 cm tray (38 big + 86 small discs), 0.5 s,
 // a sample every 0.05 s and a video frame every 0.04 s.
 const std::vector<std::string> kSmall = {"tray.Lx=10", "tray.Ly=10", "run.duration=0.5",
-                                         "run.series_interval=0.05", "video.speedup=1"};
+                                         "run.series_interval=0.05", "video.speedup=1",
+                                         "video.whole_periods=false"};  // a frame every 0.04 s
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path p = fs::temp_directory_path() / ("trayseg_test_" + name + "_" + std::to_string(getpid()));
@@ -361,12 +362,15 @@ nlohmann::json read_json(const fs::path& p) {
 // the same steps): the same exit code, disc, step and backend, and the same
 // message. Cases: the reference with soft contacts (contact.kn = 500 g/s^2
 // lets the driven discs overlap by more than 0.5 D at t = 0.2 s), and Box2D
-// at box2d.dt = 1e-2 s (stopped at t = 0.25 s).
+// at box2d.dt = 4e-3 s (the coarsest step that resolves the drive) under a
+// 5 cm drive (stopped at t = 0.15 s). Samples every 0.04 s: 1600 steps of
+// the reference, 10 of Box2D.
 TEST(Compare, BlowUpEndsCompareAsItEndsRun) {
   const std::string common = " --set tray.Lx=10 --set tray.Ly=10 --set run.duration=1 --set run.dt=2.5e-5"
-                             " --set run.series_interval=0.05 --no-video --no-progress";
-  for (const auto& [backend, setting] : {std::pair<std::string, std::string>{"reference", "contact.kn=500"},
-                                         std::pair<std::string, std::string>{"box2d", "box2d.dt=1e-2"}}) {
+                             " --set run.series_interval=0.04 --no-video --no-progress";
+  for (const auto& [backend, setting] :
+       {std::pair<std::string, std::string>{"reference", "contact.kn=500"},
+        std::pair<std::string, std::string>{"box2d", "box2d.dt=4e-3 --set tray.amplitude=5"}}) {
     SCOPED_TRACE(backend);
     const fs::path out = fresh_dir("compare_blowup_" + backend), run = fresh_dir("compare_blowup_run_" + backend);
     const Ended c = run_ended("compare '" + kStripes + "' --set " + setting + common + " --out '" + out.string() + "'");
