@@ -363,7 +363,8 @@ int execute(Session& ss) {
 int prepare(const RunOptions& o, Session& ss) {
   const ExitOnSignal quit("interrupted while preparing the run (packing the initial state); nothing was written");
   try {
-    ss.s = load_for_output(o.scenario, o.overrides, ss.out, o.force);
+    ss.s = load_for_output(o.scenario, o.overrides, ss.out, o.force, /*out_given=*/!o.out.empty(),
+                           ResourceOptions{resolve_threads(o.threads), {}, true, 0});
     // A dense start takes seconds to pack: say what is happening.
     if (ss.progress && ss.s.init_kind != "file")
       std::cerr << "packing the initial state (init.kind = " << ss.s.init_kind << ")\n";
