@@ -215,6 +215,12 @@ TEST(ReliabilityCli, SigintThenResumeEqualsAnUninterruptedRun) {
   EXPECT_EQ(sr["status"], "completed");
   EXPECT_EQ(sr["interrupted"], false);
   EXPECT_EQ(sr["parts"], 2);
+  // Both parts' summaries record the --set overrides that made the scenario.
+  std::vector<std::string> sets;
+  for (std::size_t k = 0; k + 1 < args.size(); ++k)
+    if (args[k] == "--set") sets.push_back(args[k + 1]);
+  EXPECT_EQ(sb["overrides"].get<std::vector<std::string>>(), sets);
+  EXPECT_EQ(sr["overrides"].get<std::vector<std::string>>(), sets);
   EXPECT_EQ(sr["resumed_from"]["step"], at);
   EXPECT_EQ(sr["steps"], summary(dir / "A")["steps"]);
   EXPECT_FALSE(fs::exists(dir / "B" / kCheckpointFile));  // a completed run has nothing to resume

@@ -42,6 +42,18 @@ std::string read_text(const fs::path& p) {
   return ss.str();
 }
 
+// The --set items of the run's first part, from the summary.json it wrote
+// (none if it is missing or unreadable: the resolved scenario.toml has them
+// as a comment too).
+std::vector<std::string> earlier_overrides(const fs::path& dir) {
+  try {
+    const nlohmann::json j = nlohmann::json::parse(read_text(dir / "summary.json"));
+    if (j.contains("overrides")) return j["overrides"].get<std::vector<std::string>>();
+  } catch (const std::exception&) {
+  }
+  return {};
+}
+
 // Everything a run needs, made by run_command (fresh) or resume_command.
 struct Session {
   Scenario s;
@@ -56,6 +68,7 @@ struct Session {
   double init_seconds = 0;
   std::optional<Checkpoint> resumed;  // a resumed run continues from it
   std::string resumed_from;           // its file
+  std::vector<std::string> overrides; // the --set items that made the scenario (summary.json)
 };
 
 // The run's outputs as they are while it runs.
@@ -83,6 +96,7 @@ void open_outputs(const Session& ss, std::uint32_t part, Outputs& o) {
   const fs::path& out = ss.out;
   o.base["scenario"] = ss.scenario_source;
   o.base["backend"] = ss.backend->name();
+  o.base["overrides"] = ss.overrides;  // the --set items that made the scenario
   o.video_file = part == 1 ? "video.mp4" : "video_part" + std::to_string(part) + ".mp4";
   if (!ss.resumed) {
     fs::create_directories(out);
@@ -398,6 +412,7 @@ int run_command(const RunOptions& o) {
   ss.init_seconds = std::chrono::duration<double>(clock::now() - t_init).count();
   ss.scenario_source = ss.s.source;
   ss.scenario_toml = ss.s.to_toml();
+  ss.overrides = ss.s.overrides;
   return execute(ss);
 }
 
@@ -493,6 +508,7 @@ int resume_command(const ResumeOptions& o) {
             << num(c.time) << " s\n";
   ss.scenario_source = c.scenario_source;
   ss.scenario_toml = c.scenario_toml;
+  ss.overrides = earlier_overrides(dir);
   ss.init = c.init;
   ss.out = dir;
   ss.progress = o.progress;
