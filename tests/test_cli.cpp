@@ -21,6 +21,7 @@
 #include <utility>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace trayseg::cli {
@@ -148,6 +149,19 @@ TEST(Cli, EscapedExceptionsExitOne) {
   EXPECT_EQ(o.code, 1) << o.err;
   EXPECT_EQ(o.err.rfind("error: ", 0), 0u) << o.err;
   fs::remove(file);
+}
+
+// An exception that escapes a worker thread reaches std::terminate, which
+// aborted (exit 134, no word): it now says what it was and exits 1.
+TEST(CliDeathTest, ExceptionInAWorkerThreadExitsOneWithItsMessage) {
+  GTEST_FLAG_SET(death_test_style, "threadsafe");
+  EXPECT_EXIT(run_subcommand(Subcommand{nullptr,
+                                        [] {
+                                          std::thread t([] { throw std::runtime_error("boom in a worker"); });
+                                          t.join();
+                                          return 0;
+                                        }}),
+              testing::ExitedWithCode(1), "error: boom in a worker \\(in a worker thread");
 }
 
 }  // namespace
