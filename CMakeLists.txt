@@ -14,6 +14,14 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 # no -ffast-math, no -march=native.
 add_compile_options(-Wall -Wextra -ffp-contract=off)
 
+# The reference backend's threads use x86's pause and time-stamp counter and
+# Linux's futex where they exist; ON forces the portable fallbacks (no pause,
+# steady_clock, a condition variable) to test them (physics/reference/threads.hpp).
+option(TRAYSEG_PORTABLE_THREADS "use the portable fallbacks of the reference's threading" OFF)
+if(TRAYSEG_PORTABLE_THREADS)
+  add_compile_definitions(TRAYSEG_PORTABLE_THREADS=1)
+endif()
+
 # Every dependency comes from Debian (see .ci/setup).
 find_package(Threads REQUIRED)
 find_package(box2d REQUIRED)

@@ -47,7 +47,8 @@ class Backend {
   virtual void restore(const std::vector<std::uint8_t>& blob) = 0;
 
   // Where the steps' time went, phase by phase, over every advance() since
-  // the backend was made: time-stamp counter ticks per step, averaged over
+  // the backend was made: ticks per step (the reference reads them with
+  // read_ticks(): the time-stamp counter on x86, steady_clock elsewhere), averaged over
   // the worker threads (a tick is a fixed fraction of a second, not a core
   // cycle). Empty for a backend that does not time its phases.
   struct PhaseTime {

@@ -9,7 +9,8 @@
 #include "app/driver/run.hpp"
 #include "app/driver/simulation.hpp"
 
-#include <immintrin.h>
+#include "physics/reference/threads.hpp"
+
 #include <pthread.h>
 #include <sched.h>
 
@@ -56,7 +57,7 @@ bool on_core(int core, const std::function<void()>& f) {
 
 // What one cache line costs to go from core a to core b and back: two
 // threads pinned to a and b pass a counter back and forth through two
-// lines. Returns (time-stamp counter ticks, ns) per round trip; zeros if a
+// lines. Returns (ticks of read_ticks(), ns) per round trip; zeros if a
 // core cannot be pinned.
 std::pair<double, double> core_round_trip(int a, int b) {
   constexpr int kTrips = 100000;
@@ -66,7 +67,7 @@ std::pair<double, double> core_round_trip(int a, int b) {
   std::thread echo([&] {
     if (!on_core(b, [&] {
           for (int i = 1; i <= kTrips; ++i) {
-            while (ping.v.load(std::memory_order_acquire) != i) _mm_pause();
+            while (ping.v.load(std::memory_order_acquire) != i) cpu_pause();
             pong.v.store(i, std::memory_order_release);
           }
         })) {
@@ -78,12 +79,12 @@ std::pair<double, double> core_round_trip(int a, int b) {
   double seconds = 0;
   const std::function<void()> trips = [&] {
     const auto t0 = std::chrono::steady_clock::now();
-    const std::uint64_t c0 = __rdtsc();
+    const std::uint64_t c0 = read_ticks();
     for (int i = 1; i <= kTrips && pinned; ++i) {
       ping.v.store(i, std::memory_order_release);
-      while (pong.v.load(std::memory_order_acquire) != i && pinned) _mm_pause();
+      while (pong.v.load(std::memory_order_acquire) != i && pinned) cpu_pause();
     }
-    ticks = __rdtsc() - c0;
+    ticks = read_ticks() - c0;
     seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
   const bool here = on_core(a, trips);
@@ -204,7 +205,7 @@ bool print_summary(const BenchOptions& o, BenchResults& res) {
     if (phases.empty()) continue;
     double all = 0;
     for (const auto& p : phases) all += p.ticks_per_step;
-    std::printf("profile, threads %d (first round; time-stamp counter ticks per step, per thread):", t);
+    std::printf("profile, threads %d (first round; ticks per step, per thread):", t);
     for (const auto& p : phases) {
       std::printf("  %s %.0f (%.0f%%", p.phase.c_str(), p.ticks_per_step, 100.0 * p.ticks_per_step / all);
       if (p.p99 > 0) std::printf("; a step's: median %.0f, 90%% %.0f, 99%% %.0f", p.median, p.p90, p.p99);

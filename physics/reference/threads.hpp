@@ -11,7 +11,7 @@
 // Compiling with -DTRAYSEG_PORTABLE_THREADS=1 forces all three fallbacks
 // (to build and test them on a machine that has the fast ones), e.g.
 //   cmake -S . -B build-portable -G Ninja -DCMAKE_BUILD_TYPE=Release
-//         -DCMAKE_CXX_FLAGS=-DTRAYSEG_PORTABLE_THREADS=1
+//         -DTRAYSEG_PORTABLE_THREADS=ON
 // The results do not depend on any of them: they only change how threads
 // wait and how the profile measures time.
 #pragma once
