@@ -149,7 +149,6 @@ class Simulation {
 
  private:
   Outcome stopped_by(const GuardTrip& trip);
-  Outcome stop_here(std::uint64_t step, bool last, bool first);
 
   std::unique_ptr<Backend> backend_;
   SimulationOptions opt_;
