@@ -13,7 +13,7 @@ Subcommand add_stability(CLI::App& app) {
   auto* c = app.add_subcommand(
       "stability", "hard cases (dense, glassy, 200 cm/s impacts, squeezes, seam corners, dt at the limits, "
                    "overlapping input, a mid-run change) on both backends: stability.md and .csv "
-                   "(24 rows in about 3 min on 2 cores)");
+                   "(25 rows in about 3 min on an idle 2-core machine)");
   add_out_option(c, o->out, "output folder (default runs/stability)");
   c->add_option("--only", o->only, "only the cases whose name contains one of these comma-separated parts "
                                    "(a part in no name is refused, with the list of names)");
