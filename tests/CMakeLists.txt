@@ -1,25 +1,37 @@
+# One executable; the files mirror the source tree (physics/, app/, render/).
 add_executable(trayseg_tests
-  test_contact.cpp
-  test_free_disc.cpp
-  test_noise.cpp
-  test_periodic.cpp
-  test_determinism.cpp
-  test_scenario.cpp
-  test_resources.cpp
-  test_packing.cpp
-  test_box2d.cpp
-  test_render.cpp
-  test_compare.cpp
-  test_analysis.cpp
-  test_depletion.cpp
-  test_sweep.cpp
-  test_stability.cpp
-  test_checkpoint.cpp
-  test_reliability.cpp
-  test_lammps.cpp
-  test_accuracy.cpp
-  test_driver.cpp
-  test_cli.cpp
+  # physics/model: the contact law, the tray drive (eq. 5), the noise
+  physics/model/test_contact.cpp
+  physics/model/test_free_disc.cpp
+  physics/model/test_noise.cpp
+  # physics/reference: the reference backend
+  physics/reference/test_periodic.cpp
+  physics/reference/test_determinism.cpp
+  # physics/box2d
+  physics/box2d/test_box2d.cpp
+  # physics/setup: packing
+  physics/setup/test_packing.cpp
+  # physics/analysis: the measures
+  physics/analysis/test_order_stripes.cpp
+  # app/io: file formats
+  app/io/test_scenario.cpp
+  app/io/test_checkpoint.cpp
+  # app/setup
+  app/setup/test_resources.cpp
+  # app/driver: the simulation driver, the run command, signals and resume
+  app/driver/test_driver.cpp
+  app/driver/test_reliability.cpp
+  # app/studies
+  app/studies/test_accuracy.cpp
+  app/studies/test_compare.cpp
+  app/studies/test_depletion.cpp
+  app/studies/test_sweep.cpp
+  app/studies/test_stability.cpp
+  app/studies/test_lammps_peer.cpp
+  # app/cli
+  app/cli/test_cli.cpp
+  # render: frames and videos
+  render/test_render.cpp
 )
 target_link_libraries(trayseg_tests PRIVATE trayseg_app GTest::gtest_main)
 target_compile_definitions(trayseg_tests PRIVATE

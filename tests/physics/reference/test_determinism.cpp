@@ -2,7 +2,7 @@
 // discs: two threads own about 497 and 496 of them).
 #include "physics/reference/threads.hpp"
 #include "physics/reference/tick_histogram.hpp"
-#include "helpers.hpp"
+#include "tests/helpers.hpp"
 #include "app/setup/initial_state.hpp"
 #include "app/util/parallel.hpp"
 #include "app/driver/backend_factory.hpp"

@@ -2,7 +2,7 @@
 // binary: signals, checkpoints and resume, a killed run, refused
 // checkpoints, the failure guard.
 #include "app/io/checkpoint.hpp"
-#include "helpers.hpp"
+#include "tests/helpers.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

@@ -1,7 +1,7 @@
 // Periodic x: a collision across the seam equals the same collision in the
 // bulk, and total x-momentum is conserved when drag, drive and noise are off.
 #include "physics/reference/reference_backend.hpp"
-#include "helpers.hpp"
+#include "tests/helpers.hpp"
 
 #include <gtest/gtest.h>
 

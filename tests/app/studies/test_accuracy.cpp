@@ -5,7 +5,7 @@
 #include "app/io/scenario.hpp"
 #include "app/setup/initial_state.hpp"
 #include "app/util/format.hpp"
-#include "helpers.hpp"
+#include "tests/helpers.hpp"
 #include "physics/model/contact_law.hpp"
 
 #include <gtest/gtest.h>

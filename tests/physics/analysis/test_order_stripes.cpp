@@ -4,7 +4,7 @@
 #include "physics/analysis/analysis.hpp"
 #include "app/studies/analyze.hpp"
 #include "app/io/dump.hpp"
-#include "helpers.hpp"
+#include "tests/helpers.hpp"
 #include "app/setup/initial_state.hpp"
 #include "app/io/scenario.hpp"
 

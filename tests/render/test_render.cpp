@@ -3,7 +3,7 @@
 // the ruler moving with x_tray(t); videos are H.264 with the frames asked for;
 // a frame rendered from a dump equals the frame rendered from the live state.
 #include "app/io/dump.hpp"
-#include "helpers.hpp"
+#include "tests/helpers.hpp"
 #include "app/setup/initial_state.hpp"
 #include "render/renderer.hpp"
 #include "app/io/run_folder.hpp"

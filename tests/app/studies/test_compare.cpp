@@ -8,7 +8,7 @@
 #include "physics/analysis/analysis.hpp"
 #include "physics/box2d/box2d_backend.hpp"
 #include "app/studies/compare.hpp"
-#include "helpers.hpp"
+#include "tests/helpers.hpp"
 #include "app/setup/initial_state.hpp"
 #include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"

@@ -4,7 +4,7 @@
 #include "physics/box2d/box2d_backend.hpp"
 #include "app/io/checkpoint.hpp"
 #include "app/driver/guard.hpp"
-#include "helpers.hpp"
+#include "tests/helpers.hpp"
 #include "app/setup/initial_state.hpp"
 #include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"

@@ -1,7 +1,7 @@
 // Head-on collisions: restitution e and contact time t_c of physics.md for
 // the three pair types and the wall, over impact speeds 0.1 to 200 cm/s.
 #include "physics/reference/reference_backend.hpp"
-#include "helpers.hpp"
+#include "tests/helpers.hpp"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // A free disc on the tray (eq. 5): velocity and displacement amplitude and
 // the lag behind the tray velocity, against physics.md, at several dt.
 #include "physics/reference/reference_backend.hpp"
-#include "helpers.hpp"
+#include "tests/helpers.hpp"
 
 #include <gtest/gtest.h>
 

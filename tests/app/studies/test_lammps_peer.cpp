@@ -19,7 +19,7 @@
 // Without `lmp` the tests that need it FAIL (CI installs it in .ci/setup).
 #include "app/io/dump.hpp"
 #include "app/studies/export_lammps.hpp"
-#include "helpers.hpp"
+#include "tests/helpers.hpp"
 #include "app/setup/initial_state.hpp"
 #include "app/studies/lammps_peer.hpp"
 #include "app/io/scenario.hpp"

@@ -6,7 +6,7 @@
 // 4e-4 s is just below the contact stability limit (a disc that drifts into
 // a wall or another disc must still bounce).
 #include "physics/reference/reference_backend.hpp"
-#include "helpers.hpp"
+#include "tests/helpers.hpp"
 
 #include <gtest/gtest.h>
 

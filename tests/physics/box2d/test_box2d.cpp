@@ -5,7 +5,7 @@
 // exactly these.
 #include "physics/reference/reference_backend.hpp"
 #include "physics/box2d/box2d_backend.hpp"
-#include "helpers.hpp"
+#include "tests/helpers.hpp"
 #include "app/setup/initial_state.hpp"
 #include "physics/reference/neighbor_list.hpp"
 #include "app/io/scenario.hpp"

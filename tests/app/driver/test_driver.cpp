@@ -3,7 +3,7 @@
 // command shares.
 #include "app/driver/backend_factory.hpp"
 #include "app/driver/simulation.hpp"
-#include "helpers.hpp"
+#include "tests/helpers.hpp"
 #include "physics/analysis/observables.hpp"
 
 #include <gtest/gtest.h>
