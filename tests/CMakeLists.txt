@@ -9,6 +9,7 @@ add_executable(trayseg_tests
   physics/reference/test_determinism.cpp
   # physics/box2d
   physics/box2d/test_box2d.cpp
+  physics/box2d/test_box2d_checkpoint.cpp
   # physics/setup: packing
   physics/setup/test_packing.cpp
   # physics/analysis: the measures
@@ -18,8 +19,9 @@ add_executable(trayseg_tests
   app/io/test_checkpoint.cpp
   # app/setup
   app/setup/test_resources.cpp
-  # app/driver: the simulation driver, the run command, signals and resume
+  # app/driver: the simulation driver, the guard, signals and resume
   app/driver/test_driver.cpp
+  app/driver/test_guard.cpp
   app/driver/test_reliability.cpp
   # app/studies
   app/studies/test_accuracy.cpp
@@ -28,7 +30,8 @@ add_executable(trayseg_tests
   app/studies/test_sweep.cpp
   app/studies/test_stability.cpp
   app/studies/test_lammps_peer.cpp
-  # app/cli
+  # app/util
+  # app/cli: the command line, the run command's refusals
   app/cli/test_cli.cpp
   # render: frames and videos
   render/test_render.cpp
