@@ -16,6 +16,7 @@ add_executable(trayseg_tests
   physics/analysis/test_order_stripes.cpp
   # app/io: file formats
   app/io/test_scenario.cpp
+  app/io/test_dump.cpp
   app/io/test_checkpoint.cpp
   # app/setup
   app/setup/test_resources.cpp
@@ -30,6 +31,7 @@ add_executable(trayseg_tests
   app/studies/test_sweep.cpp
   app/studies/test_stability.cpp
   app/studies/test_lammps_peer.cpp
+  app/studies/test_export_lammps.cpp
   # app/util
   # app/cli: the command line, the run command's refusals
   app/cli/test_cli.cpp

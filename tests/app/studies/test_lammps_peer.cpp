@@ -12,11 +12,11 @@
 //   - the stripes scene (0.34, 0.30), 0.3 s: kT per species and wall pressure
 //     against the reference within 3 standard errors (seed-to-seed spread of
 //     the reference);
-//   - what LAMMPS cannot run faithfully is refused (exit 2, key named);
 //   - the peer row of `trayseg accuracy` (app/studies/lammps_peer.hpp) measures the
 //     deterministic cases as the reference does, and its cost and ensemble
 //     runs give finite, stable results.
 // Without `lmp` the tests that need it FAIL (CI installs it in .ci/setup).
+// The deck itself and the refusals: test_export_lammps.cpp.
 #include "app/io/dump.hpp"
 #include "app/studies/export_lammps.hpp"
 #include "tests/helpers.hpp"
@@ -24,7 +24,7 @@
 #include "app/studies/lammps_peer.hpp"
 #include "app/io/scenario.hpp"
 
-#include "app/util/format.hpp"
+#include "tests/app/studies/lammps_support.hpp"
 
 #include <gtest/gtest.h>
 
@@ -47,48 +47,6 @@ namespace trayseg::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-const std::string kStripes = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
-
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-// Exit code of a shell command.
-int shell(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-void write_text(const fs::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
-
-// The LAMMPS binary: $TRAYSEG_LMP, or lmp on PATH; "" if there is none.
-std::string lammps_binary() { return accuracy::find_lammps(); }
-
-// `trayseg SUBCOMMAND ARGS`, stderr kept in *err.
-int trayseg(const std::string& args, const fs::path& err_file, std::string* err = nullptr) {
-  const int rc = shell(std::string(TRAYSEG_BINARY) + " " + args + " 2>" + quote(err_file.string()));
-  if (err) *err = read_text(err_file);
-  return rc;
-}
-
-std::string sets(const std::vector<std::string>& overrides) {
-  std::string a;
-  for (const auto& o : overrides) a += " --set " + quote(o);
-  return a;
-}
 
 using accuracy::read_series;  // one row of series.csv per map; empty fields are left out
 
@@ -489,172 +447,6 @@ TEST_F(Lammps, AccuracyPeerRowMeasuresAsTheReference) {
   // averages is about 5% for kT and pressure, StripesTemperaturesAndWallPressure).
   for (int sp = 0; sp < 2; ++sp) EXPECT_NEAR(st.kT[std::size_t(sp)], rs.kT[std::size_t(sp)], 0.25 * rs.kT[std::size_t(sp)]);
   EXPECT_NEAR(st.pressure, rs.pressure, 0.25 * rs.pressure);
-}
-
-// ---------------------------------------------------------------------------
-// Refusals: exit 2, the key in the message, no folder. No LAMMPS needed.
-
-TEST(LammpsExport, RefusesWhatLammpsCannotRunFaithfully) {
-  const fs::path dir = fs::temp_directory_path() / ("trayseg_lammps_refuse_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  struct Case {
-    std::vector<std::string> sets;
-    std::string key;
-  };
-  const std::vector<Case> cases = {
-      {{"noise.distribution=\"gaussian\""}, "noise.distribution"},
-      // Box2D's own step would pass the scenario check; the deck integrates springs with run.dt.
-      {{"run.backend=\"box2d\"", "run.dt=1e-3"}, "run.dt"},
-  };
-  for (std::size_t k = 0; k < cases.size(); ++k) {
-    const fs::path out = dir / ("out" + std::to_string(k));
-    std::string err;
-    const int rc = trayseg("export-lammps " + quote(kStripes) + sets(cases[k].sets) + " --out " +
-                               quote(out.string()),
-                           dir / "err.txt", &err);
-    EXPECT_EQ(rc, 2) << err;
-    EXPECT_NE(err.find("'" + cases[k].key + "'"), std::string::npos) << err;
-    EXPECT_FALSE(fs::exists(out)) << "refused, yet " << out << " exists";
-  }
-  // Gaussian noise without noise is no noise: accepted.
-  {
-    const fs::path out = dir / "ok";
-    std::string err;
-    EXPECT_EQ(trayseg("export-lammps " + quote(kStripes) +
-                          sets({"noise.distribution=\"gaussian\"", "noise.Gamma=0", "run.duration=0.01"}) +
-                          " --out " + quote(out.string()),
-                      dir / "err.txt", &err),
-              0)
-        << err;
-    const std::string script = read_text(out / kLammpsScript);
-    EXPECT_NE(script.find("viscous"), std::string::npos);
-    EXPECT_EQ(script.find("big langevin"), std::string::npos) << "Gamma = 0 draws no random numbers";
-    EXPECT_EQ(script.find("small langevin"), std::string::npos) << "Gamma = 0 draws no random numbers";
-  }
-  // Discs held fixed (no scenario key makes them yet; the library refuses them).
-  Scenario s = load_scenario(kStripes, {"species.big.count=2", "species.small.count=3"});
-  DiscState d = build_initial_state(s);
-  d.fixed[1] = 1;
-  try {
-    make_lammps_deck(s, d);
-    ADD_FAILURE() << "a fixed disc was exported";
-  } catch (const ScenarioError& e) {
-    EXPECT_NE(std::string(e.what()).find("held fixed"), std::string::npos) << e.what();
-  }
-  fs::remove_all(dir);
-}
-
-// The deck: the settings, every coefficient from contact_law.hpp, a
-// mapping line for every key it reads, the same bytes from the same input.
-TEST(LammpsExport, DeckSettingsAndMapping) {
-  const Scenario s = load_scenario(kStripes, {"run.duration=0.05"});
-  const DiscState init = build_initial_state(s);
-  const LammpsDeck deck = make_lammps_deck(s, init);
-  const LammpsDeck again = make_lammps_deck(s, build_initial_state(s));
-  EXPECT_EQ(deck.script, again.script);
-  EXPECT_EQ(deck.data, again.data);
-  for (const char* line : {"\nunits cgs", "\ndimension 2", "\natom_style sphere", "\nboundary p f p",
-                           "\nfix flat all enforce2d", "\ntimestep 6e-06", "\nrun 8333"})
-    EXPECT_NE(deck.script.find(line), std::string::npos) << line;
-  const Model m = s.model();
-  auto gamma_text = [](double g) { return exact_number(g); };  // the deck's text of a non-integer
-  for (auto [a, b] : {std::pair{0, 0}, std::pair{0, 1}, std::pair{1, 1}}) {
-    const double meff = effective_mass(m.species[a].mass, m.species[b].mass);
-    const std::string want = "pair_coeff " + std::to_string(a + 1) + " " + std::to_string(b + 1) +
-                             " hooke 200000 " + gamma_text(m.pair(a, b).gamma_meff / meff) +
-                             " tangential linear_nohistory 0 0 damping mass_velocity";
-    EXPECT_NE(deck.script.find(want), std::string::npos) << want;
-  }
-  EXPECT_NE(deck.script.find("wall/gran granular hooke 200000 " +
-                             gamma_text(m.wall(1).gamma_meff / m.species[1].mass)),
-            std::string::npos);
-  // physics.md: gamma_n m_eff = 44.8 / 10.8 / 7.76 g/s.
-  EXPECT_NEAR(m.pair(0, 0).gamma_meff, 44.8, 0.05);
-  EXPECT_NEAR(m.pair(0, 1).gamma_meff, 10.8, 0.05);
-  EXPECT_NEAR(m.pair(1, 1).gamma_meff, 7.76, 0.01);
-  for (const char* key : {"run.duration", "run.dt", "run.seed", "tray.amplitude", "tray.frequency",
-                          "contact.kn", "contact.restitution", "noise.Gamma", "species.big.mass",
-                          "species.small.drag", "species.small.diameter_sd", "reference.skin"}) {
-    const auto at = deck.script.find(std::string("#   ") + key + " = ");
-    ASSERT_NE(at, std::string::npos) << key;
-    const std::string line = deck.script.substr(at, deck.script.find('\n', at) - at);
-    EXPECT_EQ(line.find("(read by trayseg only)"), std::string::npos) << line;
-  }
-  // fix langevin per species: T = (Gamma/mu)/k_B (K), damp = M/mu (s).
-  for (int a = 0; a < 2; ++a) {
-    const double T = m.Gamma / m.species[a].drag / kLammpsBoltzmannCgs;
-    const std::string want = std::string(a == 0 ? "big" : "small") + " langevin " + gamma_text(T) + " " +
-                             gamma_text(T) + " " + gamma_text(m.species[a].mass / m.species[a].drag) + " ";
-    EXPECT_NE(deck.script.find(want), std::string::npos) << want;
-  }
-  // One data line per disc, ids 1..N in disc order, type = species + 1.
-  std::istringstream data(deck.data);
-  std::string line;
-  std::size_t atoms = 0;
-  bool in_atoms = false;
-  while (std::getline(data, line)) {
-    if (line.rfind("Atoms", 0) == 0) { in_atoms = true; continue; }
-    if (line.rfind("Velocities", 0) == 0) break;
-    if (!in_atoms || line.empty()) continue;
-    std::istringstream ls(line);
-    std::size_t id;
-    int type;
-    double diameter, density, x, y;
-    ls >> id >> type >> diameter >> density >> x >> y;
-    ASSERT_EQ(id, atoms + 1);
-    EXPECT_EQ(type, int(init.species[atoms]) + 1);
-    EXPECT_EQ(diameter, init.diameter[atoms]);
-    EXPECT_EQ(x, init.x[atoms]);
-    EXPECT_EQ(y, init.y[atoms]);
-    ++atoms;
-  }
-  EXPECT_EQ(atoms, init.size());
-}
-
-// The dump reader takes LAMMPS's own dumps: ITEM: UNITS (cgs only), columns
-// in any order, a box not at the origin, x outside the periodic box
-// (LAMMPS wraps only at re-neighbouring); trayseg's own frames read back
-// bit for bit and write out the same bytes.
-TEST(LammpsDump, ReadsLammpsDumpsAndKeepsTrayseg) {
-  const fs::path dir = fs::temp_directory_path() / ("trayseg_lammps_dump_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  write_text(dir / "l.lammpstrj",
-             "ITEM: UNITS\ncgs\nITEM: TIME\n0.25\nITEM: TIMESTEP\n41667\nITEM: NUMBER OF ATOMS\n2\n"
-             "ITEM: BOX BOUNDS pp ff pp\n-20 20\n-10 10\n-0.5 0.5\n"
-             "ITEM: ATOMS vy vx y x radius type id\n"
-             "0.5 1.5 -9.5 20.25 0.35 2 2\n-1 2 0 -19 0.5 1 1\n");
-  const auto f = read_dump((dir / "l.lammpstrj").string());
-  ASSERT_EQ(f.size(), 1u);
-  EXPECT_EQ(f[0].time, 0.25);
-  EXPECT_EQ(f[0].step, 41667u);
-  EXPECT_EQ(f[0].Lx, 40.0);
-  EXPECT_EQ(f[0].Ly, 20.0);
-  const DiscState& d = f[0].discs;
-  EXPECT_EQ(d.species[0], 0);
-  EXPECT_EQ(d.species[1], 1);
-  EXPECT_DOUBLE_EQ(d.x[0], 1.0);    // -19 - (-20)
-  EXPECT_DOUBLE_EQ(d.x[1], 0.25);   // 20.25 + 20 = 40.25, wrapped
-  EXPECT_DOUBLE_EQ(d.y[1], 0.5);
-  EXPECT_EQ(d.vx[1], 1.5);
-  EXPECT_EQ(d.vy[0], -1.0);
-  EXPECT_EQ(d.diameter[1], 0.7);
-  write_text(dir / "lj.lammpstrj", "ITEM: UNITS\nlj\n");
-  EXPECT_THROW(read_dump((dir / "lj.lammpstrj").string()), std::runtime_error);
-
-  // trayseg's own dump: read back exactly, written again byte for byte.
-  const Scenario s = load_scenario(kStripes, {"species.big.count=20", "species.small.count=30"});
-  const DiscState init = build_initial_state(s);
-  std::ostringstream a;
-  write_dump_frame(a, 1.5, 250000, s.Lx, s.Ly, init);
-  write_text(dir / "t.lammpstrj", a.str());
-  const auto g = read_dump((dir / "t.lammpstrj").string());
-  ASSERT_EQ(g.size(), 1u);
-  std::ostringstream b;
-  write_dump_frame(b, g[0].time, g[0].step, g[0].Lx, g[0].Ly, g[0].discs);
-  EXPECT_EQ(a.str(), b.str());
-  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -3,7 +3,6 @@
 // with the right counts and (for "layers") the right halves.
 // Mixed states must stay mixed on the scale of the tray, also where the big
 // discs crystallise (above 0.84, see physics/setup/packing.hpp).
-#include "app/io/dump.hpp"
 #include "app/setup/initial_state.hpp"
 #include "physics/reference/neighbor_list.hpp"
 #include "physics/analysis/observables.hpp"
@@ -188,75 +187,6 @@ TEST(Packing, LayersKeepSpeciesInTheirHalves) {
     if (a.species[i] == 0) EXPECT_LE(a.y[i] + r, 10.0);
     else EXPECT_GE(a.y[i] - r, 10.0);
   }
-}
-
-TEST(Dump, WriteThenReadIsExact) {
-  const Scenario s = scene(0.10, 0.10);
-  const DiscState a = build_initial_state(s);
-  std::ostringstream os;
-  write_dump_frame(os, 1.5, 250000, s.Lx, s.Ly, a);
-  write_dump_frame(os, 3.0, 500000, s.Lx, s.Ly, a);
-  const std::string path = ::testing::TempDir() + "/trayseg_dump_test.lammpstrj";
-  { std::ofstream(path) << os.str(); }
-  const auto frames = read_dump(path);
-  ASSERT_EQ(frames.size(), 2u);
-  EXPECT_EQ(frames[1].step, 500000u);
-  EXPECT_EQ(frames[1].time, 3.0);
-  EXPECT_EQ(frames[1].Lx, s.Lx);
-  EXPECT_EQ(state_hash(frames[1].discs), state_hash(a));
-  EXPECT_EQ(frames[1].discs.diameter, a.diameter);
-  EXPECT_EQ(frames[1].discs.species, a.species);
-}
-
-// read_dump's refusal of a file holding `text` ("" = read without one).
-std::string dump_refusal(const std::string& path, const std::string& text) {
-  { std::ofstream(path) << text; }
-  try {
-    read_dump(path);
-  } catch (const std::runtime_error& e) {
-    return std::string(e.what());
-  }
-  return std::string();
-}
-
-// Dumps that are not tray states are refused with the file and line: x not
-// periodic (its positions would come back wrapped), and bounds lines that are
-// not exactly "lo hi" (fuzz_dump found both: "pp\x9dff" and "0 4g0").
-TEST(Dump, RefusesBoxesThatAreNotATray) {
-  const std::string head = "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n1\n";
-  const std::string atoms = "ITEM: ATOMS id type radius x y vx vy\n1 1 0.5 35 5 0 0\n";
-  const std::string path = ::testing::TempDir() + "/trayseg_dump_box.lammpstrj";
-  auto refusal = [&](const std::string& box) { return dump_refusal(path, head + box + atoms); };
-  EXPECT_EQ(refusal("ITEM: BOX BOUNDS pp ff pp\n0 40\n0 20\n-0.5 0.5\n"), "");
-  EXPECT_EQ(refusal("ITEM: BOX BOUNDS ff ff pp\n0 40\n0 20\n-0.5 0.5\n"),
-            path + ":5: x boundary is 'ff'; a tray is periodic in x (pp)");
-  EXPECT_EQ(refusal("ITEM: BOX BOUNDS pp ff pp\n0 4g0\n0 20\n-0.5 0.5\n"),
-            path + ":6: expected two finite numbers lo < hi for the x bounds, got '0 4g0'");
-  EXPECT_EQ(refusal("ITEM: BOX BOUNDS pp ff pp\n0 40\n0\n-0.5 0.5\n"),
-            path + ":7: expected two finite numbers lo < hi for the y bounds, got '0'");
-  EXPECT_EQ(refusal("ITEM: BOX BOUNDS pp ff pp\n0 40\n-1e308 1e308\n-0.5 0.5\n"),
-            path + ":7: expected two finite numbers lo < hi for the y bounds, got '-1e308 1e308'");
-}
-
-// Atom lines are read token by token: a non-number and a NaN or infinite
-// position or velocity are refused by column name, with the file and line.
-TEST(Dump, RefusesAtomLinesByColumn) {
-  const std::string head = "ITEM: TIMESTEP\n5\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp ff pp\n0 40\n0 20\n-0.5 0.5\n"
-                           "ITEM: ATOMS id type radius x y vx vy\n";
-  const std::string path = ::testing::TempDir() + "/trayseg_dump_atoms.lammpstrj";
-  auto refusal = [&](const std::string& atom) { return dump_refusal(path, head + atom); };
-  EXPECT_EQ(refusal("1 1 0.5 35 5 0 0\n"), "");
-  EXPECT_EQ(refusal("1 1 0.5 35 5 1e-320 0\n"), "");  // a subnormal speed is a speed
-  EXPECT_EQ(refusal("1 1 0.5 35 5 1e999 0\n"), path + ":10: vx = inf: positions and velocities must be finite");
-  EXPECT_EQ(refusal("1 1 0.5 nan 5 0 0\n"), path + ":10: x = nan: positions and velocities must be finite");
-  EXPECT_EQ(refusal("1 1 0.5 35 5 0 -inf\n"), path + ":10: vy = -inf: positions and velocities must be finite");
-  EXPECT_EQ(refusal("1 1 0.5 35 five 0 0\n"), path + ":10: y must be a number, got 'five'");
-  EXPECT_EQ(refusal("1 1 0.5 35 5 0\n"), path + ":10: expected 7 numbers (1 1 0.5 35 5 0)");
-  // A control character quoted from the input shows as '?': a NUL in a
-  // column name (fuzz_dump found it) must not cut the message short.
-  std::string nul_head = head;
-  nul_head.replace(nul_head.find(" vx "), 4, std::string(" v\0x ", 5));
-  EXPECT_EQ(dump_refusal(path, nul_head + "1 1 0.5 35 5 five 0\n"), path + ":10: v?x must be a number, got 'five'");
 }
 
 }  // namespace
