@@ -26,6 +26,7 @@ add_executable(trayseg_tests
   app/driver/test_reliability.cpp
   # app/studies
   app/studies/test_accuracy.cpp
+  app/studies/test_bench.cpp
   app/studies/test_compare.cpp
   app/studies/test_depletion.cpp
   app/studies/test_sweep.cpp
@@ -33,6 +34,7 @@ add_executable(trayseg_tests
   app/studies/test_lammps_peer.cpp
   app/studies/test_export_lammps.cpp
   # app/util
+  app/util/test_parallel.cpp
   # app/cli: the command line, the run command's refusals
   app/cli/test_cli.cpp
   # render: frames and videos

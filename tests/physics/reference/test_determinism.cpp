@@ -4,7 +4,6 @@
 #include "physics/reference/tick_histogram.hpp"
 #include "tests/helpers.hpp"
 #include "app/setup/initial_state.hpp"
-#include "app/util/parallel.hpp"
 #include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"
 #include "app/driver/run_observers.hpp"
@@ -16,9 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <regex>
 #include <stdexcept>
-#include <thread>
 
 namespace trayseg::test {
 namespace {
@@ -193,50 +190,6 @@ TEST(Determinism, RestoreRefusesABlobThatDoesNotFit) {
   DiscState after;
   d->read_state(after);
   EXPECT_EQ(state_hash(after), state_hash(init2));
-}
-
-// The bench on a small tray: threads give the same bits, and the machine's
-// own ceiling (independent single-thread copies, one per core) is measured.
-TEST(BenchCommand, ComparesThreadsWithIndependentCopies) {
-  if (std::thread::hardware_concurrency() < 2) GTEST_SKIP() << "one core: no ceiling to measure";
-  const std::string log = run_capture(std::string(TRAYSEG_BINARY) + " bench " + TRAYSEG_SOURCE_DIR +
-                                      "/scenarios/stripes.toml --set tray.Lx=10 --set tray.Ly=10"
-                                      " --seconds 0.05 --rounds 1 2>&1; echo rc=$?");
-  EXPECT_NE(log.find("final states bit-identical across thread counts"), std::string::npos) << log;
-  EXPECT_NE(log.find("rc=0"), std::string::npos) << log;
-  const std::regex ceiling(R"(threads 2: x[0-9.]+ of the fastest single thread .*; 2 independent copies at once do x([0-9.]+))");
-  std::smatch m;
-  ASSERT_TRUE(std::regex_search(log, m, ceiling)) << log;
-  EXPECT_GT(std::stod(m[1]), 0.5) << log;  // two cores together do more than half of one
-  // The same comparisons round by round, with their median.
-  const std::regex rounds(R"(threads 2 against 2 copies at once of the same round: ([0-9]+)%  \(median ([0-9]+)%\))");
-  ASSERT_TRUE(std::regex_search(log, m, rounds)) << log;
-  EXPECT_EQ(m[1], m[2]) << log;  // one round: its ratio is the median
-  EXPECT_GT(std::stod(m[1]), 0.0) << log;
-  EXPECT_NE(log.find("threads 2 against threads 1 of the same round: x"), std::string::npos) << log;
-}
-
-// The job pool of the reports: every job runs once whatever the number of
-// workers, `finished` counts 1..count, and a job's exception reaches the
-// caller after the other jobs have run.
-TEST(ParallelFor, RunsEveryJobOnceAndRethrowsAfterTheRest) {
-  for (int workers : {1, 2, 5}) {
-    std::vector<int> runs(40, 0);
-    std::vector<std::size_t> counts;
-    parallel_for(runs.size(), workers, [&](std::size_t i) { ++runs[i]; },
-                 [&](std::size_t, std::size_t n) { counts.push_back(n); });
-    EXPECT_EQ(std::count(runs.begin(), runs.end(), 1), 40) << workers;
-    ASSERT_EQ(counts.size(), 40u);
-    for (std::size_t k = 0; k < counts.size(); ++k) EXPECT_EQ(counts[k], k + 1);
-    std::vector<int> after(10, 0);
-    EXPECT_THROW(parallel_for(after.size(), workers,
-                              [&](std::size_t i) {
-                                ++after[i];
-                                if (i == 3) throw std::runtime_error("job 3");
-                              }),
-                 std::runtime_error);
-    EXPECT_EQ(std::count(after.begin(), after.end(), 1), 10) << workers;
-  }
 }
 
 // The per-step histogram behind the profile's quantiles: each quantile
