@@ -6,6 +6,7 @@ add_executable(trayseg_tests
   physics/model/test_noise.cpp
   # physics/reference: the reference backend
   physics/reference/test_periodic.cpp
+  physics/reference/test_diagnostics.cpp
   physics/reference/test_determinism.cpp
   # physics/box2d
   physics/box2d/test_box2d.cpp
