@@ -38,6 +38,7 @@ add_executable(trayseg_tests
   app/util/test_parallel.cpp
   # app/cli: the command line, the run command's refusals
   app/cli/test_cli.cpp
+  app/cli/test_run.cpp
   # render: frames and videos
   render/test_render.cpp
 )
