@@ -41,6 +41,7 @@ add_executable(trayseg_tests
   app/cli/test_run.cpp
   # render: frames and videos
   render/test_render.cpp
+  render/test_video.cpp
 )
 target_link_libraries(trayseg_tests PRIVATE trayseg_app GTest::gtest_main)
 target_compile_definitions(trayseg_tests PRIVATE
