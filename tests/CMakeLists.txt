@@ -15,6 +15,10 @@ add_executable(trayseg_tests
   physics/setup/test_packing.cpp
   # physics/analysis: the measures
   physics/analysis/test_order_stripes.cpp
+  physics/analysis/test_pair_correlation.cpp
+  physics/analysis/test_clusters_interface.cpp
+  physics/analysis/test_displacement.cpp
+  physics/analysis/test_mean_force.cpp
   # app/io: file formats
   app/io/test_scenario.cpp
   app/io/test_dump.cpp
@@ -27,6 +31,7 @@ add_executable(trayseg_tests
   app/driver/test_reliability.cpp
   # app/studies
   app/studies/test_accuracy.cpp
+  app/studies/test_analyze.cpp
   app/studies/test_bench.cpp
   app/studies/test_compare.cpp
   app/studies/test_depletion.cpp
