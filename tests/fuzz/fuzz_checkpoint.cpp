@@ -4,8 +4,8 @@
 // Input: the bytes of a checkpoint file. Files with the right magic get
 // their two CRCs recomputed before decoding, so that mutations reach the
 // payload parser instead of stopping at the checksum (the checksum paths
-// are covered by tests/test_checkpoint.cpp). The same bytes are also offered
-// as a backend state to a reference and a Box2D backend of three discs.
+// are covered by tests/app/io/test_checkpoint.cpp). The same bytes are also
+// offered as a backend state to a reference and a Box2D backend of three discs.
 // Oracles: a refusal is a CheckpointError naming the file (decode) or a
 // std::runtime_error (restore); after a restore that is accepted, ten steps
 // run without a crash. Anything else is a finding.
