@@ -17,7 +17,7 @@ TEST(BenchCommand, ComparesThreadsWithIndependentCopies) {
   const std::string log = run_capture(std::string(TRAYSEG_BINARY) + " bench " + TRAYSEG_SOURCE_DIR +
                                       "/scenarios/stripes.toml --set tray.Lx=10 --set tray.Ly=10"
                                       " --seconds 0.05 --rounds 1 2>&1; echo rc=$?");
-  EXPECT_NE(log.find("final states bit-identical across thread counts"), std::string::npos) << log;
+  // Exit 0: every thread count gave bit-identical final states (1 if not).
   EXPECT_NE(log.find("rc=0"), std::string::npos) << log;
   const std::regex ceiling(R"(threads 2: x[0-9.]+ of the fastest single thread .*; 2 independent copies at once do x([0-9.]+))");
   std::smatch m;
