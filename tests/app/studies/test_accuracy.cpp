@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -304,7 +305,8 @@ TEST(AccuracyCommand, SmokeOnTinyLadder) {
   ASSERT_NE(log.find("rc=0"), std::string::npos) << log;
   for (const char* f : {"speed_vs_error.csv", "speed_vs_error.md", "speed_vs_error.gp", "measurements.csv"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
-  EXPECT_TRUE(fs::exists(out / "speed_vs_error.png") || log.find("gnuplot") != std::string::npos) << log;
+  const bool gnuplot = std::system("command -v gnuplot >/dev/null 2>&1") == 0;
+  EXPECT_EQ(fs::exists(out / "speed_vs_error.png"), gnuplot) << log;
   std::ifstream csv(out / "speed_vs_error.csv");
   std::string line;
   int rows = 0;
