@@ -319,10 +319,14 @@ TEST(ReliabilityCli, KilledRunResumesFromThePreviousCheckpoint) {
   EXPECT_TRUE(read_file(dir / "A" / "dump.lammpstrj") == read_file(B / "dump.lammpstrj")) << "dump differs";
   EXPECT_TRUE(read_file(dir / "A" / "series.csv") == read_file(B / "series.csv")) << "series.csv differs";
   // The killed part's video.mp4 was never closed (no index): the parts are
-  // kept, not joined, and the summary says so.
+  // kept, not joined, and the summary lists both (a join leaves one, video.mp4).
   EXPECT_GE(video_frames(B / "video_part2.mp4"), 1);
-  EXPECT_NE(summary(B)["video_note"].get<std::string>().find("kept, not joined"), std::string::npos)
-      << summary(B)["video_note"];
+  const nlohmann::json parts = summary(B)["video_parts"];
+  ASSERT_EQ(parts.size(), 2u) << summary(B).dump();
+  EXPECT_EQ(parts[0]["file"], "video.mp4");
+  EXPECT_EQ(parts[1]["file"], "video_part2.mp4");
+  EXPECT_EQ(summary(B)["video"]["file"], "video_part2.mp4");
+  EXPECT_TRUE(fs::exists(B / "video.mp4"));
   fs::remove_all(dir);
 }
 
