@@ -7,6 +7,9 @@ add_library(trayseg_physics STATIC
   analysis/order_stripes.cpp
   analysis/pair_correlation.cpp
   box2d/box2d_backend.cpp
+  box2d/box2d_checkpoint.cpp
+  box2d/box2d_diagnostics.cpp
+  box2d/box2d_step.cpp
   reference/neighbor_list.cpp
   reference/reference_backend.cpp
   reference/reference_lists.cpp

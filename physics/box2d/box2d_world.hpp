@@ -1,7 +1,11 @@
 // Internal to physics/box2d: the Box2D backend's class, shared by its source
 // files; nothing outside physics/box2d includes it (the public interface is
 // box2d_backend.hpp, which also has the design: splitting, units, seam, wrap).
-//   box2d_backend.cpp     everything
+//   box2d_backend.cpp     construction, the Box2D world and its bodies, the
+//                         fixed flags, read_state, the factory
+//   box2d_step.cpp        advance: one model step and what follows each Step
+//   box2d_checkpoint.cpp  save / restore
+//   box2d_diagnostics.cpp take_diagnostics, max_overlap, stats
 #pragma once
 
 #include "physics/box2d/box2d_backend.hpp"
@@ -48,7 +52,7 @@ class Box2DBackend final : public Backend {
  private:
   struct OverlapQuery;
 
-  // Construction and the world.
+  // Construction and the world (box2d_backend.cpp).
   void validate(const DiscState& init) const;
   void build_world(const std::vector<b2Vec2>& pos, const std::vector<b2Vec2>& vel,
                    const std::vector<std::uint8_t>& ghost);
@@ -58,11 +62,11 @@ class Box2DBackend final : public Backend {
   void add_ghost(std::size_t i);
   void remove_ghost(std::size_t i);
   void rebuild_fixed_list();
-  // Within a model step.
+  // Within a model step (box2d_step.cpp).
   void collect_impulses();
   void track_positions(float h, double hd);
   void between_steps(float h);
-  // Checkpoints.
+  // Checkpoints (box2d_checkpoint.cpp).
   void put_settings(BlobWriter& w) const;
   void check_settings(BlobReader& r) const;
 

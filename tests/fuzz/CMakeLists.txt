@@ -16,6 +16,9 @@ add_library(trayseg_fuzz_lib STATIC
   ${PROJECT_SOURCE_DIR}/app/io/checkpoint.cpp
   ${PROJECT_SOURCE_DIR}/app/driver/guard.cpp
   ${PROJECT_SOURCE_DIR}/physics/box2d/box2d_backend.cpp
+  ${PROJECT_SOURCE_DIR}/physics/box2d/box2d_checkpoint.cpp
+  ${PROJECT_SOURCE_DIR}/physics/box2d/box2d_diagnostics.cpp
+  ${PROJECT_SOURCE_DIR}/physics/box2d/box2d_step.cpp
   ${PROJECT_SOURCE_DIR}/physics/reference/reference_backend.cpp
   ${PROJECT_SOURCE_DIR}/physics/reference/neighbor_list.cpp
 )
