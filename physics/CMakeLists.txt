@@ -16,6 +16,7 @@ add_library(trayseg_physics STATIC
   reference/reference_state.cpp
   reference/step_profile.cpp
   reference/threads.cpp
+  setup/hard_disc_growth.cpp
   setup/packing.cpp
 )
 target_include_directories(trayseg_physics PUBLIC ${PROJECT_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
