@@ -7,12 +7,16 @@ add_library(trayseg_physics STATIC
   analysis/order_stripes.cpp
   analysis/pair_correlation.cpp
   box2d/box2d_backend.cpp
+  box2d/box2d_checkpoint.cpp
+  box2d/box2d_diagnostics.cpp
+  box2d/box2d_step.cpp
   reference/neighbor_list.cpp
   reference/reference_backend.cpp
   reference/reference_lists.cpp
   reference/reference_state.cpp
   reference/step_profile.cpp
   reference/threads.cpp
+  setup/hard_disc_growth.cpp
   setup/packing.cpp
 )
 target_include_directories(trayseg_physics PUBLIC ${PROJECT_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
