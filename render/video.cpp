@@ -185,12 +185,20 @@ JoinResult join_video_parts(const std::vector<std::string>& parts, const std::st
     }
   }
   // -xerror: stop at the first error (ffmpeg otherwise skips a part it cannot read).
+  auto concat = [&](const std::string& codec, std::string& out) {
+    return run_shell(shell_quote(ffmpeg) + " -nostdin -hide_banner -loglevel error -xerror -y -f concat -safe 0 -i " +
+                         shell_quote(list.string()) + " " + codec + " -f mp4 " + shell_quote(tmp.string()) + " 2>&1",
+                     out);
+  };
+  // Copy the packets as they are. That fails ("Non-monotonous DTS") when a
+  // part is too short for the encoder's B-frame delay (a part of one or two
+  // frames starts its decoding times at 0, the next part at -2 frames, so
+  // the next part's first packets come before the last one's): encode the
+  // parts again then, at a quality that leaves the frames visually equal.
   std::string out;
-  const int rc = run_shell(shell_quote(ffmpeg) +
-                               " -nostdin -hide_banner -loglevel error -xerror -y -f concat "
-                               "-safe 0 -i " + shell_quote(list.string()) + " -c copy -f mp4 " +
-                               shell_quote(tmp.string()) + " 2>&1",
-                           out);
+  int rc = concat("-c copy", out);
+  if (rc != 0 && rc != 126 && rc != 127)
+    rc = concat("-c:v libx264 -preset veryfast -crf 16 -pix_fmt yuv420p", out);
   fs::remove(list, ec);
   if (rc == 126 || rc == 127) {
     fs::remove(tmp, ec);

@@ -57,7 +57,9 @@ struct JoinResult {
 };
 
 // Joins the mp4 `parts`, in this order, into `target` without re-encoding
-// (ffmpeg's concat demuxer with -c copy), e.g. {"run/video.mp4",
+// (ffmpeg's concat demuxer with -c copy; when a part is too short for the
+// encoder's B-frame delay and the copy fails, encoded again with libx264 at
+// CRF 16), e.g. {"run/video.mp4",
 // "run/video_part2.mp4"} into "run/video.mp4". The parts must share codec,
 // frame size and frame rate, as the parts of one resumed run do; a part without
 // frames (a valid mp4 closed before its first frame) is skipped. ffmpeg writes

@@ -131,7 +131,7 @@ void open_video(const Session& ss, const RenderOptions& ropt, Outputs& o) {
 }
 
 // A completed run that was resumed has a video per part: they are joined
-// into video.mp4 (without re-encoding) when each part holds exactly the
+// into video.mp4 (render/video.hpp: join_video_parts) when each part holds exactly the
 // frames its checkpoint recorded (a part cut short by a kill holds more, or
 // is unreadable: then the parts are kept and the summary says why).
 void join_videos(const fs::path& out, Outputs& o) {

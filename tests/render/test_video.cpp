@@ -1,5 +1,6 @@
 // Videos (issue 4, issue 19): H.264 with the frames asked for, the mp4v
-// fallback, refusals; the parts of a resumed run joined without re-encoding,
+// fallback, refusals; the parts of a resumed run joined (without re-encoding
+// unless a part is too short for the encoder's B-frame delay),
 // a failed join keeping the parts; a run folder rendered to video.mp4.
 #include "app/io/dump.hpp"
 #include "tests/helpers.hpp"
@@ -175,6 +176,37 @@ TEST(RenderVideo, JoinPartsIntoOneVideo) {
   EXPECT_TRUE(same.ok) << same.message;
   EXPECT_EQ(probe(a.string())["nb_read_frames"], "36");
   fs::remove_all(dir);
+}
+
+// A part of one or two frames has no B-frame delay, the next part has: the
+// packets cannot be copied ("Non-monotonous DTS", seen when a run is
+// interrupted after its first frame), so the join encodes them again. The
+// frames stay in order, each within one grey level of its part's.
+TEST(RenderVideo, JoinsAPartTooShortForItsBFrameDelay) {
+  for (const int first : {1, 2}) {
+    SCOPED_TRACE(first);
+    const fs::path dir = temp_path("join short " + std::to_string(first));
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    const fs::path a = dir / "video.mp4", b = dir / "video_part2.mp4";
+    write_grey_video(a, first, 40);
+    write_grey_video(b, 12, 200);
+    std::vector<double> before = frame_greys(a);
+    const std::vector<double> second = frame_greys(b);
+    before.insert(before.end(), second.begin(), second.end());
+    ASSERT_EQ(before.size(), std::size_t(first + 12));
+    const JoinResult r = join_video_parts({a.string(), b.string()}, a.string());
+    ASSERT_TRUE(r.ok) << r.message;
+    auto kv = probe(a.string());
+    EXPECT_EQ(kv["codec_name"], "h264") << kv["error"];
+    EXPECT_EQ(kv["nb_read_frames"], std::to_string(first + 12));
+    const std::vector<double> g = frame_greys(a);
+    ASSERT_EQ(g.size(), std::size_t(first + 12));
+    // Encoded again: each frame decodes to its part's grey within one level.
+    for (std::size_t k = 0; k < g.size(); ++k) EXPECT_NEAR(g[k], before[k], 1.0) << "frame " << k;
+    EXPECT_EQ(files_in(dir), std::vector<std::string>{"video.mp4"});
+    fs::remove_all(dir);
+  }
 }
 
 // A failed join changes nothing: ffmpeg missing, a part that is no video, a
