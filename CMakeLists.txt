@@ -24,6 +24,29 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 
+# The Python module (app/python; issue 22): ON when Debian's pybind11-dev
+# and python3-dev are found. Built for Debian's /usr/bin/python3 when there
+# is one (its python3-numpy and python3-pytest run the tests; a python3
+# earlier on PATH, e.g. pyenv's, may lack them): -DPython_EXECUTABLE=...
+# chooses another interpreter.
+if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "the Python interpreter the module is built for")
+endif()
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python 3 QUIET COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG QUIET)
+if(Python_FOUND AND pybind11_FOUND)
+  set(trayseg_python_default ON)
+else()
+  set(trayseg_python_default OFF)
+endif()
+option(TRAYSEG_PYTHON "build the Python module of app/python (needs pybind11-dev, python3-dev)"
+       ${trayseg_python_default})
+if(TRAYSEG_PYTHON)
+  find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module)
+  find_package(pybind11 CONFIG REQUIRED)
+endif()
+
 add_subdirectory(physics)
 add_subdirectory(render)
 add_subdirectory(app)

@@ -68,3 +68,8 @@ add_executable(trayseg cli/main.cpp)
 target_link_libraries(trayseg PRIVATE trayseg_app)
 # The binary at the top of the build folder: build/trayseg.
 set_target_properties(trayseg PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+
+# The Python module (top-level option TRAYSEG_PYTHON).
+if(TRAYSEG_PYTHON)
+  add_subdirectory(python)
+endif()
