@@ -75,7 +75,7 @@ py::array copy(const std::vector<T>& data, const py::dtype& dt) {
 
 DiscState disc_state_from_python(const py::handle& obj) {
   if (py::isinstance<PyState>(obj)) return obj.cast<const PyState&>().d;
-  if (!PyMapping_Check(obj.ptr()) || py::isinstance<py::str>(obj))
+  if (!py::hasattr(obj, "keys") || !py::hasattr(obj, "__getitem__") || !py::hasattr(obj, "__contains__"))
     throw py::type_error("state: expected a trayseg.State or a dict of arrays (x, y, diameter, species; "
                          "optional vx, vy, fixed), not " +
                          py::str(py::type::of(obj).attr("__name__")).cast<std::string>());
