@@ -1,6 +1,7 @@
 #include "app/io/scenario.hpp"
 
-#include "physics/model/contact_law.hpp"
+#include "app/setup/scenario_checks.hpp"
+#include "app/util/format.hpp"
 
 #define TOML_EXCEPTIONS 1
 #include <toml++/toml.h>
@@ -12,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <limits>
 #include <sstream>
 #include <variant>
 
@@ -50,7 +52,8 @@ const std::vector<Key>& schema() {
       {"run.dump_interval", RealRef(REF(dump_interval)), Bound::Positive,
        "time between frames of dump.lammpstrj (s)"},
       {"run.series_interval", RealRef(REF(series_interval)), Bound::Positive,
-       "time between rows of series.csv (s)"},
+       "time between rows of series.csv (s); not given: one drive period 1/tray.frequency when the tray is "
+       "driven, else 0.1"},
       {"tray.Lx", RealRef(REF(Lx)), Bound::Positive, "tray length along the drive, periodic (cm)"},
       {"tray.Ly", RealRef(REF(Ly)), Bound::Positive, "tray width between the walls (cm)"},
       {"tray.amplitude", RealRef(REF(amplitude)), Bound::NonNegative, "drive amplitude A (cm)"},
@@ -69,7 +72,7 @@ const std::vector<Key>& schema() {
       {"species.big.diameter_sd", RealRef(REF(big.diameter_sd)), Bound::NonNegative,
        "standard deviation of the diameter (cm); Gaussian cut at +-3 sd"},
       {"species.big.area_fraction", OptRealRef(REF(big.area_fraction)), Bound::Fraction01,
-       "area fraction Phi_b, eq. (6) (1); or give count"},
+       "area fraction Phi_b, eq. (6) (1); or give count; neither: 0.30 (the stripes point)"},
       {"species.big.count", OptIntRef(REF(big.count)), Bound::NonNegative,
        "number of discs (discs); or give area_fraction"},
       {"species.small.mass", RealRef(REF(small.mass)), Bound::Positive, "disc mass M_s (g)"},
@@ -79,14 +82,16 @@ const std::vector<Key>& schema() {
       {"species.small.diameter_sd", RealRef(REF(small.diameter_sd)), Bound::NonNegative,
        "standard deviation of the diameter (cm); Gaussian cut at +-3 sd"},
       {"species.small.area_fraction", OptRealRef(REF(small.area_fraction)), Bound::Fraction01,
-       "area fraction Phi_s, eq. (6) (1); or give count"},
+       "area fraction Phi_s, eq. (6) (1); or give count; neither: 0.34 (the stripes point)"},
       {"species.small.count", OptIntRef(REF(small.count)), Bound::NonNegative,
        "number of discs; or give area_fraction"},
       {"init.kind", StrRef(REF(init_kind)), Bound::Any,
        "initial state: mixed, layers (big below Ly/2, small above), file (a dump)",
        {"mixed", "layers", "file"}},
       {"init.file", StrRef(REF(init_file)), Bound::Any,
-       "dump file, or run folder holding dump.lammpstrj, for kind = \"file\""},
+       "dump file, or run folder holding dump.lammpstrj, for kind = \"file\"; a relative path is looked up in "
+       "the scenario file's folder first (as an include), then in the working directory; the resolved "
+       "scenario holds the absolute path found"},
       {"init.frame", IntRef(REF(init_frame)), Bound::Any,
        "frame of that dump (frame index, 0-based; -1 = the last)"},
       {"init.max_overlap", RealRef(REF(init_max_overlap)), Bound::Fraction01,
@@ -131,6 +136,9 @@ const std::vector<Key>& schema() {
        "window: width (cm); 0 = Lx/4"},
       {"video.snapshots", RealListRef(REF(video_snapshots)), Bound::NonNegative,
        "times of PNG snapshots snapshot_<t>s.png (s)"},
+      {"video.whole_periods", BoolRef(REF(video_whole_periods)), Bound::Any,
+       "round the frame interval speedup / fps to the nearest whole number (at least 1) of drive periods "
+       "when the tray is driven, so that the tray stands still from frame to frame (bool)"},
       {"checkpoint.interval", RealRef(REF(checkpoint_interval)), Bound::NonNegative,
        "wall time between checkpoints of the run (s); 0 = none (SIGINT, SIGTERM and a failure still write "
        "one); trayseg resume DIR continues from the last"},
@@ -173,27 +181,12 @@ std::string tidy_exponent(std::string s) {
   return s.substr(0, e + 1) + sign + s.substr(i);
 }
 
-// The shortest text that reads back as v exactly, valid as TOML: in plain
-// digits from 1e-4 to 1e15 ("40.0", not "4e+01"), with a tidy exponent beyond.
+// The shortest text that reads back as v exactly (exact_number), valid as
+// TOML: a tidy exponent ("6e-6", "1e16") and ".0" after a whole number in
+// plain digits ("40.0", not "40", which TOML reads as an integer).
 std::string format_real(double v) {
-  char buf[64];
-  int prec = 1;
-  for (; prec <= 17; ++prec) {
-    std::snprintf(buf, sizeof buf, "%.*g", prec, v);
-    if (std::strtod(buf, nullptr) == v) break;
-  }
-  std::string s = buf;
-  const std::size_t e = s.find('e');
-  if (e != std::string::npos) {
-    const int exponent = std::atoi(s.c_str() + e + 1);
-    if (exponent >= 0 && exponent < 16) {
-      char fixed[64];
-      std::snprintf(fixed, sizeof fixed, "%.*f", std::max(0, prec - 1 - exponent), v);
-      if (std::strtod(fixed, nullptr) == v) s = fixed;
-    }
-    s = tidy_exponent(s);
-  }
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // "n": nan/inf never reach here
+  std::string s = tidy_exponent(exact_number(v));
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // "n": inf and nan are TOML as they are
   return s;
 }
 
@@ -224,6 +217,24 @@ std::string format_string(const std::string& s) {
   return os.str();
 }
 
+// Text for a TOML comment: control characters (a newline would end the
+// comment) as \n, \r, \t or \xNN, and every byte above 0x7f as \xNN (it
+// may not be UTF-8, which a comment must be).
+std::string comment_text(const std::string& s) {
+  std::string out;
+  for (const char ch : s) {
+    const auto u = static_cast<unsigned char>(ch);
+    if (u >= 0x20 && u < 0x7f) {
+      out += ch;
+    } else {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", u);
+      out += ch == '\n' ? "\\n" : ch == '\r' ? "\\r" : ch == '\t' ? "\\t" : buf;
+    }
+  }
+  return out;
+}
+
 std::string node_text(const toml::node& n) {
   if (const auto* f = n.as_floating_point()) return format_real(f->get());  // toml++ prints 17 digits
   std::ostringstream os;
@@ -233,12 +244,33 @@ std::string node_text(const toml::node& n) {
 
 struct Context {
   std::string where;  // file name or "--set k=v"
+  bool file = false;  // a file: messages give the line of the value
+  int line = 0;       // that line (1-based; 0 = none)
+  // The same context at the line of node n (of a file).
+  Context at(const toml::node& n) const {
+    Context c = *this;
+    if (file && n.source().begin.line > 0) c.line = int(n.source().begin.line);
+    return c;
+  }
+  std::string text() const { return where + (line > 0 ? ":" + std::to_string(line) : ""); }
 };
 
 [[noreturn]] void fail(const Context& c, const std::string& key, const std::string& value,
                        const std::string& what) {
-  throw ScenarioError(c.where + ": key '" + key + "'" + (value.empty() ? "" : " = " + value) +
-                      ": " + what);
+  throw ScenarioError(c.text() + ": key '" + key + "'" + (value.empty() ? "" : " = " + value) + ": " + what);
+}
+
+// "[run], [tray], ...": the tables of the schema, in its order.
+std::string table_list() {
+  std::string out, last;
+  for (const Key& k : schema()) {
+    const std::string p = k.path;
+    const std::string t = p.substr(0, p.rfind('.'));
+    if (t == last) continue;
+    last = t;
+    out += (out.empty() ? "[" : ", [") + t + "]";
+  }
+  return out;
 }
 
 void check_bound(const Context& c, const Key& k, double v, const std::string& text) {
@@ -265,7 +297,8 @@ void check_bound(const Context& c, const Key& k, double v, const std::string& te
 }
 
 // Store a TOML value into the scenario field of key k, checking type and bounds.
-void assign(Scenario& s, const Key& k, const toml::node& n, const Context& c) {
+void assign(Scenario& s, const Key& k, const toml::node& n, const Context& where) {
+  const Context c = where.at(n);
   const std::string text = node_text(n);
   std::visit(
       [&](auto ref) {
@@ -325,126 +358,32 @@ void assign(Scenario& s, const Key& k, const toml::node& n, const Context& c) {
 void walk(Scenario& s, const toml::table& t, const std::string& prefix, const Context& c) {
   for (auto&& [name, node] : t) {
     const std::string path = prefix + std::string(name.str());
-    if (const toml::table* sub = node.as_table()) {
-      if (known_keys_under(path + ".").empty())
-        throw ScenarioError(c.where + ": unknown table [" + path + "]; tables are [run], [tray], "
-                            "[contact], [noise], [species.big], [species.small], [init], [reference], [box2d], [video], "
-                            "[checkpoint]");
+    const Key* k = find_key(path);
+    const std::string under = known_keys_under(path + ".");
+    if (const toml::table* sub = node.as_table(); sub && !k) {
+      if (under.empty())
+        throw ScenarioError(c.at(node).text() + ": unknown table [" + path + "]; tables are " + table_list());
       walk(s, *sub, path + ".", c);
       continue;
     }
-    const Key* k = find_key(path);
+    if (!k && !under.empty())  // "tray = 5"
+      fail(c.at(node), path, node_text(node), "must be a table ([" + path + "], with keys " + under + ")");
     if (!k) {
       const std::string known = known_keys_under(prefix);
-      std::string line;
-      if (node.source().begin.line > 0) line = ":" + std::to_string(node.source().begin.line);
-      throw ScenarioError(c.where + line + ": unknown key '" + path + "'" +
-                          (known.empty() ? std::string() : "; known keys here: " + known));
+      throw ScenarioError(c.at(node).text() + ": unknown key '" + path + "'" +
+                          (prefix.empty() ? "; a scenario has the tables " + table_list()
+                                          : "; known keys here: " + known));
     }
-    assign(s, *k, node, c);
+    assign(s, *k, node, c);  // a table where a value belongs is refused there, as any wrong type
   }
 }
 
 Scenario defaults() {
   Scenario s;
+  s.series_interval = std::numeric_limits<double>::quiet_NaN();  // not given: resolve_sampling()
   s.big = SpeciesSpec{1.0, 0.28, 1.0, 0.0, std::nullopt, std::nullopt};
   s.small = SpeciesSpec{0.03, 0.34, 0.7, 0.119, std::nullopt, std::nullopt};
   return s;
-}
-
-void check_species(const Scenario& s, const SpeciesSpec& sp, const std::string& name,
-                   const std::string& where) {
-  const std::string key = "species." + name;
-  if (s.init_kind == "file") {
-    if (sp.area_fraction || sp.count)
-      throw ScenarioError(where + ": key '" + key +
-                          (sp.count ? ".count" : ".area_fraction") +
-                          "': not allowed with init.kind = \"file\" (the dump gives the discs)");
-    return;
-  }
-  if (sp.area_fraction.has_value() == sp.count.has_value())
-    throw ScenarioError(where + ": [" + key + "]: give exactly one of area_fraction or count" +
-                        (sp.count ? " (both are set)" : " (neither is set)"));
-  if (sp.diameter_sd * 3 >= sp.diameter)
-    throw ScenarioError(where + ": key '" + key + ".diameter_sd' = " + format_real(sp.diameter_sd) +
-                        ": must be below diameter / 3 = " + format_real(sp.diameter / 3) +
-                        " cm, so that every drawn diameter is positive");
-}
-
-void check_consistency(const Scenario& s, std::vector<std::string>* warnings, bool check_files) {
-  const std::string w = s.where();  // the values may be the file's or the overrides'
-  check_species(s, s.big, "big", w);
-  check_species(s, s.small, "small", w);
-  if (s.init_kind == "file") {
-    if (s.init_file.empty())
-      throw ScenarioError(w + ": key 'init.file': required with init.kind = \"file\" (a dump file "
-                          "or a run folder)");
-    namespace fs = std::filesystem;
-    fs::path p = s.init_file;
-    if (fs::is_directory(p)) p /= "dump.lammpstrj";
-    if (check_files && !fs::is_regular_file(p))
-      throw ScenarioError(w + ": key 'init.file' = \"" + s.init_file + "\": no such file (" +
-                          p.string() + ")");
-  } else if (!s.init_file.empty()) {
-    throw ScenarioError(w + ": key 'init.file': only used with init.kind = \"file\"");
-  }
-  if (s.init_frame < -1)
-    throw ScenarioError(w + ": key 'init.frame' = " + std::to_string(s.init_frame) +
-                        ": must be >= 0, or -1 for the last frame");
-  const double step = s.backend_dt();
-  const std::string step_key = s.backend == "box2d" ? "the Box2D time step" : "run.dt";
-  for (auto [key, v] : {std::pair{"run.duration", s.duration},
-                        std::pair{"run.dump_interval", s.dump_interval},
-                        std::pair{"run.series_interval", s.series_interval}})
-    if (v < step)
-      throw ScenarioError(w + ": key '" + key + "' = " + format_real(v) + ": must be at least " +
-                          step_key + " = " + format_real(step) + " s");
-  if (s.video_frame_interval() < step)
-    throw ScenarioError(w + ": keys 'video.speedup' / 'video.fps': a frame every " +
-                        format_real(s.video_frame_interval()) + " s of simulated time is less than " +
-                        step_key + " = " + format_real(step) + " s");
-  for (double t : s.video_snapshots)
-    if (t > s.duration && warnings)
-      warnings->push_back("video.snapshots: " + format_real(t) + " s is after the end of the run (" +
-                          format_real(s.duration) + " s); no snapshot will be taken then");
-  const double dmax = std::max(s.big.diameter + 3 * s.big.diameter_sd,
-                               s.small.diameter + 3 * s.small.diameter_sd);
-  if (s.Lx < 4 * dmax)
-    throw ScenarioError(w + ": key 'tray.Lx' = " + format_real(s.Lx) +
-                        ": must be at least 4 largest diameters (" + format_short(4 * dmax) + " cm)");
-  if (s.Ly < 2 * dmax)
-    throw ScenarioError(w + ": key 'tray.Ly' = " + format_real(s.Ly) +
-                        ": must be at least 2 largest diameters (" + format_short(2 * dmax) + " cm)");
-  // Area fraction: "mixed" reaches 0.88; layers hold each species in half the tray.
-  if (s.init_kind != "file") {
-    const double fb = s.big.nominal_area_fraction(s.Lx, s.Ly);
-    const double fs = s.small.nominal_area_fraction(s.Lx, s.Ly);
-    const double limit = 0.88;
-    if (s.init_kind == "mixed" && fb + fs > limit)
-      throw ScenarioError(w + ": keys 'species.big' and 'species.small': total area fraction " +
-                          format_short(fb + fs) + " cannot be packed as a mixed state; at most " +
-                          format_real(limit));
-    if (s.init_kind == "layers" && std::max(fb, fs) * 2 > limit)
-      throw ScenarioError(w + ": init.kind = \"layers\": a species at area fraction " +
-                          format_short(std::max(fb, fs)) + " fills its half of the tray to " +
-                          format_short(2 * std::max(fb, fs)) + "; at most " + format_real(limit));
-  }
-  // Time step against the stiffest contact (reference backend only: Box2D
-  // resolves contacts as hard constraints and has no spring).
-  const ContactLimits lim = contact_limits(s.model());
-  const double dt_limit = lim.stability_limit, tc_min = lim.min_contact_time;
-  const std::string& stiffest = lim.stiffest;
-  if (s.backend == "reference") {
-    if (s.dt > dt_limit)
-      throw ScenarioError(w + ": key 'run.dt' = " + format_real(s.dt) +
-                          ": above the stability limit " + format_limit(dt_limit) +
-                          " s of the stiffest contact (" + stiffest +
-                          "); use at most t_c/20 = " + format_limit(tc_min / 20) + " s");
-    if (s.dt > tc_min / 20 && warnings)
-      warnings->push_back("run.dt = " + format_real(s.dt) + " s is above t_c/20 = " +
-                          format_limit(tc_min / 20) + " s of the fastest contact: collisions are "
-                          "resolved with fewer than 20 steps and e, t_c lose accuracy");
-  }
 }
 
 void apply_override(toml::table& t, const std::string& item) {
@@ -453,9 +392,12 @@ void apply_override(toml::table& t, const std::string& item) {
     throw ScenarioError("--set " + item + ": expected key=value, e.g. run.dt=1e-5");
   const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
   if (!find_key(key)) {
+    if (const std::string under = known_keys_under(key + "."); !under.empty())
+      throw ScenarioError("--set " + item + ": '" + key + "' is a table; set one of its keys: " + under);
     const std::string known = known_keys_under(table_prefix(key));
     throw ScenarioError("--set " + item + ": unknown key '" + key + "'" +
-                        (known.empty() ? "" : "; known keys here: " + known));
+                        (table_prefix(key).empty() || known.empty() ? "; a scenario has the tables " + table_list()
+                                                                    : "; known keys here: " + known));
   }
   // The value is read as TOML (1e-5, 3, "text", true); a bare word is a string.
   toml::table parsed;
@@ -480,6 +422,10 @@ void apply_override(toml::table& t, const std::string& item) {
 
 }  // namespace
 
+std::string toml_number(double v) { return format_real(v); }
+std::string short_number(double v) { return format_short(v); }
+std::string limit_number(double v) { return format_limit(v); }
+
 double Scenario::backend_dt() const {
   if (backend != "box2d") return dt;
   if (box2d_dt > 0) return box2d_dt;
@@ -488,6 +434,12 @@ double Scenario::backend_dt() const {
   double phi = big.nominal_area_fraction(Lx, Ly) + small.nominal_area_fraction(Lx, Ly);
   if (init_kind == "file") phi = 0.82;  // unknown until the dump is read: be careful
   return phi <= 0.70 ? 1e-3 : phi <= 0.82 ? 2e-4 : 1e-4;
+}
+
+double Scenario::video_frame_interval() const {
+  const double raw = video_speedup / video_fps, period = drive_period();
+  if (!video_whole_periods || !(period > 0)) return raw;
+  return std::max(1.0, std::round(raw / period)) * period;
 }
 
 Model Scenario::model() const {
@@ -509,8 +461,13 @@ Model Scenario::model() const {
 
 std::string Scenario::to_toml() const {
   std::ostringstream os;
-  os << "# Resolved scenario (every default filled in) of " << source << "\n"
-     << "# Units: cgs (cm, g, s).\n";
+  os << "# Resolved scenario (every default filled in) of " << comment_text(source) << "\n";
+  if (!overrides.empty()) {
+    os << "# Overrides applied (their values are filled in below):";
+    for (const std::string& item : overrides) os << " --set " << comment_text(item);
+    os << "\n";
+  }
+  os << "# Units: cgs (cm, g, s).\n";
   std::string section;
   Scenario copy = *this;
   for (const Key& k : schema()) {
@@ -557,12 +514,12 @@ Scenario parse_scenario(const std::string& text, const std::string& name,
   }
   Scenario s = defaults();
   s.source = name;
-  walk(s, t, "", Context{name});
+  walk(s, t, "", Context{name, true});
   // Overrides are checked one by one, so the message names the --set.
   for (const std::string& item : overrides) {
     toml::table one;
     apply_override(one, item);
-    walk(s, one, "", Context{"--set " + item});
+    walk(s, one, "", Context{"--set " + item, false});
     // A count given on the command line replaces an area fraction and back.
     const std::string key = item.substr(0, item.find('='));
     if (key == "species.big.count") s.big.area_fraction.reset();
@@ -570,12 +527,15 @@ Scenario parse_scenario(const std::string& text, const std::string& name,
     if (key == "species.small.count") s.small.area_fraction.reset();
     if (key == "species.small.area_fraction") s.small.count.reset();
   }
+  resolve_defaults(s);
+  s.overrides = overrides;
   if (!overrides.empty()) {
     s.with_overrides = " with";
     for (const std::string& item : overrides) s.with_overrides += " --set " + item;
   }
   try {
-    check_consistency(s, warnings, check_files);
+    if (check_files) resolve_init_file(s, warnings);
+    check_consistency(s, warnings);
   } catch (const ScenarioError& e) {
     throw ScenarioCombinationError(e.what());
   }
