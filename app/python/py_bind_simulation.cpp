@@ -381,6 +381,12 @@ state, backends, failure guard and bits as `trayseg run`.
 Units: cgs (cm, g, s) everywhere. Time advances in steps of dt (s); a time
 is converted to the nearest whole number of steps.
 
+  advance(seconds), advance_to(time), advance_steps(n)   step the engine
+  state()               a State: positions (cm), velocities (cm/s), ...
+  render()              the video frame, H x W x 3 uint8 RGB
+  step, time (s), dt (s), model (Model: the parameters), discs, backend
+  record_dump(path), save_checkpoint(path), Simulation.resume(path)
+
 Threads: advance() releases the GIL while the engine steps, so other Python
 threads run meanwhile, and two Simulations in two threads step in parallel.
 One Simulation is used by one thread at a time: a call while another thread
