@@ -11,6 +11,7 @@ add_executable(trayseg_tests
   test_render.cpp
   test_compare.cpp
   test_analysis.cpp
+  test_stripe_measures.cpp
   test_depletion.cpp
   test_sweep.cpp
   test_stability.cpp

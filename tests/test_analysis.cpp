@@ -822,7 +822,8 @@ TEST(LiveMeasures, ColumnsAreTheMeasures) {
   m.Ly = kLy;
   const auto v = live_measures(d, m);
   const std::vector<std::string> names = {"order", "m_star", "stripe_wavelength", "Sx_peak",
-                                          "Sy_peak", "stripe_orientation", "psi6_global", "psi6_local"};
+                                          "Sy_peak", "stripe_orientation", "psi6_global", "psi6_local",
+                                          "stripe_count_rs", "big_band_mean", "order_cg"};
   ASSERT_EQ(v.size(), names.size());
   for (std::size_t k = 0; k < names.size(); ++k) EXPECT_EQ(v[k].first, names[k]);
   EXPECT_EQ(v[0].second, segregation_order(d, kLx, kLy).order);

@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -30,7 +31,15 @@ namespace trayseg {
 // kT_small (erg); clusters (big-disc clusters >= cluster_min discs with a
 // shape); cluster_elongation (1); cluster_cos2theta (1); cluster_anisotropy_x
 // (1); clusters_wrapping (count); interface_mean, interface_width (cm);
-// interface_m (mode); interface_amplitude (cm); interface_invalid_bins (bins).
+// interface_m (mode); interface_amplitude (cm); interface_invalid_bins (bins);
+// then (added at the end, so that older readers keep their columns) order_cg
+// (coarse-grained order parameter, 1), order_cut (the order parameter with
+// one cut-off 1.2 D_b for every pair, 1: a diagnostic of the size bias of
+// "order"), stripe_count_rs (big-rich bands of the real-space profile: stripe
+// pairs), big_band_mean, big_band_min, big_band_max, small_band_mean,
+// small_band_min, small_band_max (band widths, cm; empty without bands),
+// bands (every band from x = 0 on: "b" big-rich or "s" small-rich, then its
+// width in cm, space-separated; empty without bands).
 const std::vector<std::string> kAnalysisColumns = {
     "t", "step", "n_big", "n_small", "order", "like", "like_shuffled", "m_star", "wavelength",
     "Sx_peak", "my_star", "Sy_peak", "orientation", "psi6_global", "psi6_local", "psi6_neighbours",
@@ -39,7 +48,8 @@ const std::vector<std::string> kAnalysisColumns = {
     "stroboscopic", "msd", "msd_big", "msd_small", "kT_big", "kT_small", "clusters",
     "cluster_elongation", "cluster_cos2theta", "cluster_anisotropy_x", "clusters_wrapping",
     "interface_mean", "interface_width", "interface_m", "interface_amplitude",
-    "interface_invalid_bins"};
+    "interface_invalid_bins", "order_cg", "order_cut", "stripe_count_rs", "big_band_mean",
+    "big_band_min", "big_band_max", "small_band_mean", "small_band_min", "small_band_max", "bands"};
 
 namespace {
 
@@ -315,6 +325,35 @@ void clusters_and_interface(const AnalyzeOptions& o, const Loaded& in, std::size
   }
 }
 
+// order_cg .. bands.
+void stripe_measures(const Loaded& in, std::size_t k, RowWriter& r, Measured& m) {
+  const DiscState& d = in.frames[k].discs;
+  r.num(coarse_segregation(d, in.Lx, in.Ly).order);
+  {
+    SegregationOptions so;
+    const auto big = [&] {
+      double s = 0, c = 0;
+      for (std::size_t i = 0; i < d.size(); ++i)
+        if (d.species[i] == 0) { s += d.diameter[i]; c += 1; }
+      return c > 0 ? s / c : 1.0;
+    }();
+    so.cutoff = so.neighbour_factor * big;
+    r.num(segregation_order(d, in.Lx, in.Ly, so).order);
+  }
+  const StripeProfile p = stripe_profile(d, in.Lx);
+  r.num(double(p.count));
+  for (double v : {p.big_mean, p.big_min, p.big_max, p.small_mean, p.small_min, p.small_max}) r.num(v);
+  std::string bands;
+  for (const Band& b : p.bands) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%s%s%.2f", bands.empty() ? "" : " ", b.big ? "b" : "s", b.width);
+    bands += buf;
+  }
+  if (bands.empty()) r.num(kNaN);
+  else r.txt(bands);
+  if (k + 1 == in.frames.size()) m.profile_final = p;
+}
+
 // Every frame's row, and what the outputs take from the frames.
 Measured measure(const AnalyzeOptions& o, const Loaded& in) {
   Measured m;
@@ -332,6 +371,7 @@ Measured measure(const AnalyzeOptions& o, const Loaded& in) {
     local_structure(o, in, k, nb, r, m);
     motion(in, k, msd, r, m);
     clusters_and_interface(o, in, k, r, m);
+    stripe_measures(in, k, r, m);
     m.rows.push_back(std::move(r.row));
   }
   return m;

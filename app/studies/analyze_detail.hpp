@@ -64,6 +64,7 @@ struct Measured {
   std::vector<std::vector<double>> spectra;       // their |h_m| (cm)
   ClusterStats clusters_final;
   Interface interface_final;
+  StripeProfile profile_final;  // the final frame's real-space stripe profile
 };
 
 // Writes analysis.csv, g_r.csv and interface_spectrum.csv (creating the

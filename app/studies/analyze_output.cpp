@@ -147,6 +147,15 @@ nlohmann::json clusters_json(const ClusterStats& clusters) {
   return a;
 }
 
+std::string stripe_convention() {
+  const StripeProfileOptions p;
+  return "big-rich bands of the big number fraction along x (full height, " + exact_number(p.bin_width) +
+         " cm bins, periodic Gaussian smoothing sd " + exact_number(p.smoothing) +
+         " cm), between crossings of N_b/N; bands narrower than " + exact_number(p.min_band_width) + " cm or below " +
+         exact_number(p.significance) +
+         " binomial standard errors merge into their neighbours; stripe pairs, beside m_star";
+}
+
 }  // namespace
 
 void write_tables(const OutputPaths& out, const Measured& m) {
@@ -183,6 +192,10 @@ nlohmann::json analysis_json(const AnalyzeOptions& o, const Loaded& in, const Me
   j["g_r"] = g_r_json(o, in, m);
   j["interface_growth"] = growth_json(o, in, m);
   j["clusters_final_largest"] = clusters_json(m.clusters_final);
+  j["bands_final"] = nlohmann::json::array();
+  for (const Band& b : m.profile_final.bands)
+    j["bands_final"].push_back({{"start", b.start}, {"width", b.width}, {"species", b.big ? "big" : "small"},
+                                {"peak", b.peak}, {"peak_standard_errors", json_number(b.peak_error)}});
   j["conventions"] = {
       {"order", "big discs' like-neighbour fraction (contact distance x 1.2) against shuffled labels: mixed 0, segregated 1"},
       {"m_star", "argmax_m S_x(m) of the big discs, k = 2 pi m / Lx: stripe pairs; wavelength Lx / m_star"},
@@ -193,9 +206,18 @@ nlohmann::json analysis_json(const AnalyzeOptions& o, const Loaded& in, const Me
       {"msd", "stroboscopic frames, x unwrapped by minimum image between them, from the first frame, no centre-of-mass correction"},
       {"clusters", "big-disc clusters (contact x 1.2) of >= cluster_min discs, area gyration tensor; elongation sqrt(l1/l2), size-weighted"},
       {"interface", "per ~1 cm bin, the step in y best separating the species; |h_m| = 2/n |sum (h - <h>) e^(-2 pi i m x / Lx)|"},
-      {"growth", "fit of ln|h_m|(t) over the window; fastest of the modes above 3x the median final amplitude"}};
+      {"growth", "fit of ln|h_m|(t) over the window; fastest of the modes above 3x the median final amplitude"},
+      {"order_cg", "composition variance of cells of " + exact_number(CoarseSegregationOptions{}.cell) +
+                       " D_b against its value for labels at random (0) and for pure cells (1)"},
+      {"order_cut", "as order, with one neighbour cut-off " + exact_number(SegregationOptions{}.neighbour_factor) +
+                        " D_b for every pair (a diagnostic of order's size bias)"},
+      {"stripe_count_rs", stripe_convention()}};
   j["options"] = {{"gr_bin", o.gr_bin}, {"gr_rmax", o.gr_rmax}, {"psi6_cutoff", o.psi6_cutoff},
-                  {"interface_bin", o.interface_bin}, {"cluster_min", o.cluster_min}};
+                  {"interface_bin", o.interface_bin}, {"cluster_min", o.cluster_min},
+                  {"stripe_bin", StripeProfileOptions{}.bin_width}, {"stripe_smoothing", StripeProfileOptions{}.smoothing},
+                  {"stripe_min_band_width", StripeProfileOptions{}.min_band_width},
+                  {"stripe_significance", StripeProfileOptions{}.significance},
+                  {"order_cg_cell", CoarseSegregationOptions{}.cell}};
   return j;
 }
 

@@ -1,14 +1,45 @@
 // Analysis measures of a disc state (physics.md, "Analysis definitions"):
-// the segregation order parameter, the structure factor of the big discs and
-// the stripe pattern, the pair correlation g(r) of the big discs and its
-// liquid/crystal test, the bond order psi_6, the stroboscopic mean-square
-// displacement, like-species cluster shapes, the interface of a layered
-// state with its Fourier modes and growth rate, the potential of a mean
-// force, and the per-disc position difference of two states. Pure functions
-// of (DiscState, Lx, Ly): x is periodic with length Lx (minimum image), y lies
-// between the walls y = 0 and y = Ly. Species 0 = big, 1 = small. Every disc
-// counts, held-fixed ones included, unless a measure says otherwise. cgs
-// units (cm, s). Pair searches use a cell grid (O(N)); S_x costs O(N m_max).
+// the segregation order parameters, the structure factor of the big discs and
+// the stripe pattern, the real-space stripe profile and its bands, the pair
+// correlation g(r) of the big discs and its liquid/crystal test, the bond
+// order psi_6, the stroboscopic mean-square displacement, like-species
+// cluster shapes, the interface of a layered state with its Fourier modes and
+// growth rate, the potential of a mean force, and the per-disc position
+// difference of two states. Pure functions of (DiscState, Lx, Ly): x is
+// periodic with length Lx (minimum image), y lies between the walls y = 0 and
+// y = Ly. Species 0 = big, 1 = small. Every disc counts, held-fixed ones
+// included, unless a measure says otherwise. cgs units (cm, s). Pair searches
+// use a cell grid (O(N)); S_x costs O(N m_max).
+//
+// Two segregation order parameters (both: labels at random ~0, fully
+// segregated 1). Measured (issue 21; 40 x 20 trays, reference backend, dt
+// 2.5e-5 s, last frame; old / order_cut / order_cg):
+//   packed random mixtures, t = 0: (0.34, 0.30) 0.04-0.09 / -0.02-0.01 /
+//     -0.01-0.01; the M points' initial states -0.01-0.27 / -0.14-0.15 /
+//     -0.06-0.08 (dilute: few discs per shell and per cell)
+//   driven M points (0.05, 0.10), (0.10, 0.10), (0.10, 0.30), (0.10, 0.50),
+//     seeds 1-2, after 5 s: 0.39-0.75 / -0.05-0.55 / 0.04-0.22
+//   stripes (0.34, 0.30), seeds 1 and 5, 50-87 s: 0.80-0.87 / 0.70-0.75 /
+//     0.41-0.54
+//   layers (init.kind = "layers", 0.34, 0.30) driven 5 s: 0.97 / 0.95 / 0.90
+// - order (segregation_order, the column "order"): big discs' like-neighbour
+//   fraction within 1.2 x the contact distance of each pair, against the same
+//   graph with shuffled labels. Kept for its history (REPRODUCTION.md). Its
+//   cut-off depends on the pair: 1.2 cm for big-big, 1.02 cm for big-small,
+//   so a big disc's shell holds more big neighbours than shuffled labels
+//   give. With one cut-off (1.2 cm) for every pair (order_cut) the reading
+//   drops by 0.06 at rest and by 0.2-0.4 under the drive, where the small
+//   discs' oscillation keeps them out of the narrow big-small margin: the
+//   issue's diagnosis, but only part of it. The rest is real: under the drive
+//   the big discs gather in small clusters (order_cut and order_cg > 0), with
+//   the big fraction uniform across y (no wall layer).
+// - order_cg (coarse_segregation, the column "order_cg"): the composition
+//   variance over cells of 3 D_b against its exact value for labels
+//   permuted at random and its value for pure cells. No shell, so no size
+//   bias, and cells of 3 D_b average over the clusters of a few big discs
+//   that driven mixed states hold (cells of 2, 2.5, 4 D_b gave M points up to
+//   0.41, 0.28, 0.12 and stripes down to 0.63, 0.53, 0.34). The sweep's
+//   classification uses it (sweep.hpp).
 #pragma once
 
 #include "physics/backend.hpp"
@@ -40,8 +71,12 @@ namespace trayseg {
 // neighbours)), and a state where no big disc touches a small one gives 1.
 // order is NaN when it is undefined: no big disc with a neighbour, or
 // like_shuffled = 1 (no small disc to mix with).
+// With cutoff > 0, one distance for every pair instead: neighbours are the
+// discs with r_ij < cutoff (cm), whatever their species (a diagnostic of the
+// size bias of the per-pair cut-off; analyze's column order_cut uses 1.2 D_b).
 struct SegregationOptions {
   double neighbour_factor = 1.2;  // neighbour cut-off in units of the contact distance (1)
+  double cutoff = 0;              // one cut-off for every pair (cm); 0 = neighbour_factor x contact
   int shuffles = 4;               // label permutations averaged for the baseline (permutations, >= 1)
   std::uint64_t seed = 1;         // keys the permutations (integer, no unit)
 };
@@ -55,6 +90,108 @@ struct Segregation {
 
 Segregation segregation_order(const DiscState& d, double Lx, double Ly,
                               const SegregationOptions& options = {});
+
+// ---------------------------------------------------------------------------
+// Coarse-grained segregation order parameter (order_cg).
+//
+// Cells: nx = max(1, round(Lx / (cell D_b))) by ny = max(1, round(Ly / (cell
+// D_b))) equal cells tiling the tray (D_b = mean big diameter; each disc in
+// the cell of its centre). cell = 3: the top of physics.md's 2-3 D_b, about
+// 11 discs per cell at (0.34, 0.30), no wider than the narrowest stripes (~3
+// cm); the best separation of driven M points from stripes among 2, 2.5, 3
+// and 4 D_b (above).
+// With N discs, N_b big, x = N_b / N, and n_c discs, b_c big in cell c:
+//   V        = (1/N) sum_c (b_c - n_c x)^2 / n_c      (number-weighted
+//              variance of the big fraction over the occupied cells)
+//   V_seg    = x (1 - x)                              (every cell pure)
+//   V_random = x (1 - x) (1/N) sum_c (N - n_c) / (N - 1)
+//              (the exact mean of V when the labels are permuted at random
+//              over the discs: hypergeometric cell counts)
+//   order_cg = (V - V_random) / (V_seg - V_random)
+// so labels at random give 0 on average (fluctuation ~ sqrt(2 cells) / (N
+// (1 - V_random / V_seg))) and pure cells give 1. Stripes or layers whose
+// interfaces cut through cells read a little below 1. NaN when undefined: no
+// big or no small disc, or V_seg = V_random (every disc alone in its cell, or
+// all in one cell).
+struct CoarseSegregationOptions {
+  double cell = 3.0;  // target cell side in units of D_b (1)
+};
+
+struct CoarseSegregation {
+  double order = 0;                // (V - V_random) / (V_seg - V_random) (1)
+  double variance = 0;             // V (1)
+  double variance_random = 0;      // V_random (1)
+  double variance_segregated = 0;  // V_seg (1)
+  int nx = 0, ny = 0;              // cells along x and y
+  double cell_x = 0, cell_y = 0;   // cell sides (cm)
+  std::size_t occupied = 0;        // cells holding at least one disc
+};
+
+CoarseSegregation coarse_segregation(const DiscState& d, double Lx, double Ly,
+                                     const CoarseSegregationOptions& options = {});
+
+// ---------------------------------------------------------------------------
+// Real-space stripe profile along x and its bands (stripe_count_rs).
+//
+// Profile: bins of width w = Lx / n, n = max(1, round(Lx / bin_width)), over
+// the full tray height; n_j discs, nb_j big in bin j (by centre). Periodic
+// Gaussian smoothing, K_k = exp(-(k w)^2 / (2 smoothing^2)) for |k| <= 4
+// smoothing / w (bin indices mod n):
+//   f_j = sum_k K_k nb_{j+k} / sum_k K_k n_{j+k}   (big number fraction)
+// with the binomial standard error of f_j for labels at random,
+//   e_j = sqrt(x (1 - x) sum_k K_k^2 n_{j+k}) / sum_k K_k n_{j+k},  x = N_b / N
+// (infinite, and f_j = x, where the kernel holds no disc). Defaults: w =
+// 0.25 cm (a quarter of D_b: binning the centres moves an edge by 0.125 cm
+// at most); smoothing 1 cm = D_b (one big disc: a 1-cm column of big discs
+// is the finest feature that means anything, and the discrete disc centres
+// are smoothed away; a sine of wavelength 6 cm, bands of 3 cm, keeps 58% of
+// its amplitude).
+// Bands: the runs of f_j > x (big-rich) and f_j <= x (small-rich) around the
+// ring, each edge at the crossing of x interpolated linearly between bin
+// centres, so a band across x = 0 is one band. A band is weak when it is
+// narrower than min_band_width or its peak, max_j |f_j - x| / e_j over its
+// bins, is below `significance` standard errors; the weakest (the lowest
+// min(width / min_band_width, peak / significance)) merges with its two
+// neighbours into one band of theirs, repeatedly, until no band is weak or
+// one band is left (then there are none: a uniform profile). count = the
+// big-rich bands = stripe pairs, the real-space counterpart of m*. An edge
+// between two pure regions lies on the interface when x equals the big
+// fraction there, n_b / (n_b + n_s) of the two sides' number densities
+// (equal big and small widths); otherwise it moves towards the side of the
+// minority by up to ~0.5 cm (0.25 cm on the 13/6/3-cm test). Defaults:
+// min_band_width 2 cm (two big-disc columns; the narrowest real band seen is
+// ~3 cm; one column of big discs reads 1.8 cm wide); significance 4 (a
+// smoothed random mixture crosses its mean every ~4.4 smoothing; at 4
+// standard errors no band stood in 40 random mixtures, nor in any frame of
+// the driven M points; the built 6-8 cm bands of the tests peak at 8-11).
+struct StripeProfileOptions {
+  double bin_width = 0.25;      // target bin width along x (cm)
+  double smoothing = 1.0;       // Gaussian standard deviation of the smoothing (cm)
+  double min_band_width = 2.0;  // narrower bands merge into their neighbours (cm)
+  double significance = 4.0;    // smallest band peak that stands alone (binomial standard errors)
+};
+
+struct Band {
+  double start = 0;      // left edge, in [0, Lx) (cm)
+  double width = 0;      // (cm)
+  bool big = false;      // big-rich (f above x)
+  double peak = 0;       // max |f - x| over the band (1)
+  double peak_error = 0; // max |f - x| / e over the band (standard errors)
+};
+
+struct StripeProfile {
+  std::vector<double> x;         // bin centres (cm)
+  std::vector<double> fraction;  // smoothed big number fraction f_j (1)
+  std::vector<double> error;     // its binomial standard error e_j (1)
+  double mean = 0;               // x = N_b / N (1); NaN without discs
+  double bin_width = 0;          // w (cm)
+  std::vector<Band> bands;       // after merging, by start
+  int count = 0;                 // big-rich bands (stripe pairs)
+  double big_mean = 0, big_min = 0, big_max = 0;        // big-rich band widths (cm); NaN without bands
+  double small_mean = 0, small_min = 0, small_max = 0;  // small-rich band widths (cm); NaN likewise
+};
+
+StripeProfile stripe_profile(const DiscState& d, double Lx, const StripeProfileOptions& o = {});
 
 // ---------------------------------------------------------------------------
 // Structure factor of the big discs (N_b of them).
@@ -419,7 +556,10 @@ std::vector<double> potential_from_mean_force(const std::vector<double>& r,
 // Cheap measures for extra columns of series.csv, in this order:
 // order (segregation_order, default options), m_star, stripe_wavelength (cm),
 // Sx_peak, Sy_peak, stripe_orientation (0 none, 1 perpendicular, 2 parallel),
-// psi6_global, psi6_local. O(N) apart from S_x, O(N_b m_max).
+// psi6_global, psi6_local, then (added later, at the end so that older
+// readers keep their columns) stripe_count_rs (stripe_profile count),
+// big_band_mean (mean big-rich band width, cm; NaN without bands), order_cg
+// (coarse_segregation). O(N) apart from S_x, O(N_b m_max).
 std::vector<std::pair<std::string, double>> live_measures(const DiscState& d, const Model& m);
 
 }  // namespace trayseg

@@ -47,7 +47,15 @@ Segregation segregation_order(const DiscState& d, double Lx, double Ly,
     throw std::invalid_argument("segregation_order: neighbour_factor must be > 0");
   const std::size_t n = d.size();
   Segregation s;
-  const auto pairs = neighbour_pairs(d, Lx, Ly, o.neighbour_factor);
+  if (!(o.cutoff >= 0)) throw std::invalid_argument("segregation_order: cutoff must be >= 0");
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
+  if (o.cutoff > 0)
+    for_each_close_pair(d, all_indices(d), Lx, Ly, o.cutoff,
+                        [&](std::uint32_t i, std::uint32_t j, double, double, double) {
+                          pairs.emplace_back(std::min(i, j), std::max(i, j));
+                        });
+  else
+    pairs = neighbour_pairs(d, Lx, Ly, o.neighbour_factor);
   std::vector<std::uint32_t> degree(n, 0), big_nb(n, 0);
   for (const auto& [i, j] : pairs) { ++degree[i]; ++degree[j]; }
   s.like = like_fraction(pairs, d.species, degree, big_nb, &s.big_counted);
@@ -149,6 +157,8 @@ std::vector<std::pair<std::string, double>> live_measures(const DiscState& d, co
   const StructureFactor f = big_structure_factor(d, m.Lx, m.Ly);
   const StripePattern p = stripe_pattern(f, m.Lx);
   const BondOrder b = big_bond_order(d, m.Lx, m.Ly);
+  const StripeProfile rs = stripe_profile(d, m.Lx);
+  const CoarseSegregation cg = coarse_segregation(d, m.Lx, m.Ly);
   return {{"order", s.order},
           {"m_star", double(p.m_star)},
           {"stripe_wavelength", p.wavelength},
@@ -156,7 +166,10 @@ std::vector<std::pair<std::string, double>> live_measures(const DiscState& d, co
           {"Sy_peak", p.Sy_peak},
           {"stripe_orientation", double(int(p.orientation))},
           {"psi6_global", b.global},
-          {"psi6_local", b.local}};
+          {"psi6_local", b.local},
+          {"stripe_count_rs", double(rs.count)},
+          {"big_band_mean", rs.big_mean},
+          {"order_cg", cg.order}};
 }
 
 }  // namespace trayseg
