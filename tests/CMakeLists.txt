@@ -12,6 +12,7 @@ add_executable(trayseg_tests
   test_compare.cpp
   test_analysis.cpp
   test_stripe_measures.cpp
+  test_sweep_classes.cpp
   test_depletion.cpp
   test_sweep.cpp
   test_stability.cpp

@@ -54,7 +54,8 @@ struct Classified {
   std::string cls;     // M, LS, CS, G, or "" when not classified
   double order = NAN, msd = NAN, sqrt3 = NAN, psi6 = NAN, wall = NAN, t_end = NAN;
   double Sx = NAN, Sy = NAN, S_threshold = NAN;  // stripe_pattern peaks and significance threshold (1)
-  int m_star = 0;
+  double order_cg = NAN, big_band_mean = NAN;   // coarse_segregation (1), mean big-rich band width (cm)
+  int m_star = 0, stripe_count_rs = 0;
   std::string orientation = "none", structure = "none";
   DiscState final_state;
   Model model;
@@ -140,6 +141,10 @@ Classified classify(const fs::path& dir, const SweepOptions& o) {
   c.final_state = last.discs;
   c.have_state = true;
   c.order = segregation_order(last.discs, s.Lx, s.Ly).order;
+  c.order_cg = coarse_segregation(last.discs, s.Lx, s.Ly).order;
+  const StripeProfile rs = stripe_profile(last.discs, s.Lx);
+  c.stripe_count_rs = rs.count;
+  c.big_band_mean = rs.big_mean;
   const StripePattern sp = stripe_pattern(big_structure_factor(last.discs, s.Lx, s.Ly), s.Lx);
   c.m_star = sp.m_star;
   c.orientation = to_string(sp.orientation);
@@ -163,14 +168,20 @@ Classified classify(const fs::path& dir, const SweepOptions& o) {
   c.sqrt3 = st.has_sqrt3_peak ? st.sqrt3.height : 0.0;
   const double Db = s.big.diameter;
   c.msd = msd.samples() >= 2 ? msd.value().big / (Db * Db) : NAN;
-  // Stripes: a significant S_x peak. Not S_x > S_y: dense big discs layer
-  // at the walls (a large S_y) also where stripes are plain to see.
-  const bool striped = sp.m_star > 0 && sp.Sx_peak >= sp.threshold && c.order >= o.order_segregated;
-  if (!striped && std::isfinite(c.msd) && c.msd < o.msd_glass) c.cls = "G";
-  else if (!striped) c.cls = "M";
-  else c.cls = st.has_sqrt3_peak ? "CS" : "LS";
+  c.cls = phase_class({c.order_cg, c.stripe_count_rs, c.msd, st.has_sqrt3_peak}, o);
   return c;
 }
+
+}  // namespace
+
+std::string phase_class(const PhaseMeasures& m, const SweepOptions& o) {
+  const bool striped = m.stripe_count_rs >= 1 && m.order_cg >= o.order_cg_segregated;
+  if (!striped && std::isfinite(m.msd) && m.msd < o.msd_glass) return "G";
+  if (!striped) return "M";
+  return m.sqrt3_peak ? "CS" : "LS";
+}
+
+namespace {
 
 // With a run.seed axis: one row per setting of the other axes, the seeds'
 // completed points pooled (mean, standard deviation, standard error of the
@@ -187,10 +198,11 @@ void write_ensemble(const fs::path& file, const std::vector<Axis>& axes, const s
   for (std::size_t k = 0; k < axes.size(); ++k)
     if (k != seed_axis) csv << axes[k].key << ",";
   csv << "seeds,completed,order_mean,order_sd,order_sem,m_star_mean,m_star_sd,m_star_sem,m_star_tally,"
-         "Sx_peak_mean,Sx_peak_sem,class_tally\n";
+         "Sx_peak_mean,Sx_peak_sem,class_tally,order_cg_mean,order_cg_sem,stripe_count_rs_mean,stripe_count_rs_sem,"
+         "stripe_count_rs_tally\n";
   for (const auto& [key, members] : groups) {
-    std::vector<double> order, mstar, sx;
-    std::map<int, int> mtally;
+    std::vector<double> order, mstar, sx, cg, rs;
+    std::map<int, int> mtally, rtally;
     std::map<std::string, int> ctally;
     for (std::size_t i : members) {
       const Classified& c = res[i];
@@ -199,18 +211,24 @@ void write_ensemble(const fs::path& file, const std::vector<Axis>& axes, const s
       mstar.push_back(double(c.m_star));
       sx.push_back(c.Sx);
       ++mtally[c.m_star];
+      cg.push_back(c.order_cg);
+      rs.push_back(double(c.stripe_count_rs));
+      ++rtally[c.stripe_count_rs];
       ++ctally[c.cls.empty() ? "-" : c.cls];
     }
     std::size_t a = 0;
     for (std::size_t k = 0; k < axes.size(); ++k)
       if (k != seed_axis) csv << axes[k].values[key[a++]] << ",";
-    const Moments o = moments(order), m = moments(mstar), x = moments(sx);
-    std::string mt, ct;
+    const Moments o = moments(order), m = moments(mstar), x = moments(sx), g = moments(cg), r = moments(rs);
+    std::string mt, ct, rt;
     for (const auto& [v, count] : mtally) mt += (mt.empty() ? "" : " ") + std::to_string(v) + ":" + std::to_string(count);
+    for (const auto& [v, count] : rtally) rt += (rt.empty() ? "" : " ") + std::to_string(v) + ":" + std::to_string(count);
     for (const auto& [v, count] : ctally) ct += (ct.empty() ? "" : " ") + v + ":" + std::to_string(count);
     char buf[320];
-    std::snprintf(buf, sizeof buf, "%zu,%zu,%.4g,%.3g,%.3g,%.4g,%.3g,%.3g,%s,%.4g,%.3g,%s\n", members.size(), o.n,
+    std::snprintf(buf, sizeof buf, "%zu,%zu,%.4g,%.3g,%.3g,%.4g,%.3g,%.3g,%s,%.4g,%.3g,%s", members.size(), o.n,
                   o.mean, o.sd, o.sem, m.mean, m.sd, m.sem, mt.c_str(), x.mean, x.sem, ct.c_str());
+    csv << buf;
+    std::snprintf(buf, sizeof buf, ",%.4g,%.3g,%.4g,%.3g,%s\n", g.mean, g.sem, r.mean, r.sem, rt.c_str());
     csv << buf;
   }
 }
@@ -236,7 +254,7 @@ void write_montage(const fs::path& file, const std::vector<Axis>& axes, const st
     std::string label = pts[i].name + "  " + (c.cls.empty() ? c.status : c.cls);
     if (!c.cls.empty()) {
       char buf[64];
-      std::snprintf(buf, sizeof buf, "  m*=%d  order %.2f", c.m_star, c.order);
+      std::snprintf(buf, sizeof buf, "  m*=%d  bands %d  cg %.2f", c.m_star, c.stripe_count_rs, c.order_cg);
       label += buf;
     }
     cv::putText(img, label, {x0, y0 + 18}, font, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
@@ -399,15 +417,17 @@ void write_phase_diagram(const fs::path& file, const std::vector<Axis>& axes, co
   csv << "point";
   for (const auto& a : axes) csv << "," << a.key;
   csv << ",status,class,order,m_star,Sx_peak,Sy_peak,S_threshold,orientation,structure,sqrt3_peak,psi6_local,"
-         "msd_over_Db2,t_end,wall_time\n";
+         "msd_over_Db2,t_end,wall_time,order_cg,stripe_count_rs,big_band_mean\n";
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const Classified& c = res[i];
     csv << pts[i].name;
     for (std::size_t k = 0; k < axes.size(); ++k) csv << "," << axes[k].values[pts[i].index[k]];
     char buf[256];
-    std::snprintf(buf, sizeof buf, ",%s,%s,%.4g,%d,%.4g,%.4g,%.4g,%s,%s,%.4g,%.4g,%.4g,%.6g,%.4g\n",
+    std::snprintf(buf, sizeof buf, ",%s,%s,%.4g,%d,%.4g,%.4g,%.4g,%s,%s,%.4g,%.4g,%.4g,%.6g,%.4g",
                   c.status.c_str(), c.cls.c_str(), c.order, c.m_star, c.Sx, c.Sy, c.S_threshold,
                   c.orientation.c_str(), c.structure.c_str(), c.sqrt3, c.psi6, c.msd, c.t_end, c.wall);
+    csv << buf;
+    std::snprintf(buf, sizeof buf, ",%.4g,%d,%.4g\n", c.order_cg, c.stripe_count_rs, c.big_band_mean);
     csv << buf;
   }
 }

@@ -12,36 +12,56 @@
 // point's run is short enough to redo; its folder is overwritten). A folder
 // holding another sweep (another scenario, grid or --set) is refused.
 //
-// Classification of a point (documented rules, thresholds in SweepOptions),
-// from the dump frames of the last `window` seconds of the run:
-//   order    segregation order parameter of the last frame (analysis.hpp)
-//   stripes  the last frame's S_x of the big discs has a significant peak
-//            (stripe_pattern: S_x(m*) >= its threshold max(20, 0.05 N_b); not
-//            "S_x above S_y", since dense big discs layer at the walls)
+// Classification of a point (documented rules, thresholds in SweepOptions;
+// phase_class below), from the dump frames of the last `window` seconds:
+//   order_cg coarse-grained segregation order parameter of the last frame
+//            (coarse_segregation, physics/analysis/analysis.hpp: cells of
+//            3 D_b, 0 for labels at random, 1 for pure cells)
+//   bands    the last frame's real-space stripe count (stripe_profile: big-
+//            rich bands of the big fraction along x, >= 2 cm wide and >= 4
+//            binomial standard errors from the mean)
 //   g(r)     of the big discs summed over the window's frames; classify_structure
 //   msd      stroboscopic mean-square displacement of the big discs across the
 //            window, in units of D_b^2: the window's frames within 0.02
 //            periods of a whole number of drive periods after the dump's
 //            first frame (is_stroboscopic, physics/analysis/analysis.hpp: the
 //            rule of analyze; every frame without a drive)
-//   striped = stripes and order >= order_segregated
+//   striped = bands >= 1 and order_cg >= order_cg_segregated
 //   G  (glass)                 not striped and msd < msd_glass
 //   M  (mixed)                 not striped otherwise
 //   CS (crystalline stripes)   striped and g(r) has the sqrt(3) D_b peak
 //   LS (liquid stripes)        striped otherwise
-// The order parameter alone does not separate M from stripes: in a dilute
-// mixture the oscillating small discs clear a shell around each big disc, so
-// a big disc's close neighbours are mostly big (order ~0.4 at (0.1, 0.1)
-// within 2 s) without any stripe.
-//
+// Until issue 21 the rule was "S_x(m*) significant and order >= 0.25" with
+// the old neighbour order parameter, which reads 0.39-0.75 on driven mixed
+// states, so it excluded nothing, and S_x miscounts unequal stripes. The
+// threshold order_cg_segregated = 0.35 was fixed from these measurements
+// (analysis.hpp; 40 x 20, dt 2.5e-5 s, reference), before any sweep used it:
+//   order_cg, packed random mixtures (t = 0)             -0.06 .. 0.08
+//   order_cg, M points (0.05|0.10, 0.10|0.30|0.50), seeds 1-2, every
+//     frame of 5 s                                       -0.06 .. 0.25
+//   order_cg, stripes (0.34, 0.30), seeds 1 and 5: 10 s 0.23-0.29, 20-40 s
+//     0.29-0.49, 50-87 s                                  0.41 .. 0.54
+//   order_cg, layers (driven 5 s)                        0.90
+//   30 s, seed 3, every 2.5 s: (0.10, 0.10) 0.03-0.23, stripe count 0: M;
+//     (0.10, 0.50) rises to 0.38-0.48 from 20 s on, with one small-rich
+//     channel across the tray (stripe count 0-1): that point segregates
+//     under the drive (the old order reads 0.84-0.88 there).
+//   stripe_count_rs: 0 in every frame of the M points; 1-5 in the stripes
+//     from 10 s on (m* 5 at 87 s where the bands are 11.4, 10.7 and 3.4 cm)
+// 0.35 lies between the M points' largest value and the stationary stripes'
+// smallest: nascent stripes (< 30 s) still read M.
+// phase_diagram.csv keeps "order" (the old parameter) and m_star as columns.
+
 // Outputs in DIR: pNNN/ (one run folder per point), logs/pNNN.log,
 // sweep.json (the grid, per-point status), phase_diagram.csv (per point: the
 // grid values, class, order, m_star, Sx_peak, Sy_peak, S_threshold,
-// orientation, structure, sqrt3 peak, psi6, msd, wall time) and phase_diagram.png (a thumbnail of each final state at its
+// orientation, structure, sqrt3 peak, psi6, msd, wall time, then order_cg,
+// stripe_count_rs, big_band_mean) and phase_diagram.png (a thumbnail of each final state at its
 // place in the grid, labelled with its class). With a run.seed axis of two
 // or more seeds, also ensemble.csv: per setting of the other axes, the
 // seeds pooled (mean, sd and standard error of the order parameter, of m*
-// and of S_x(m*); tallies of m* and of the classes), for error bars over seeds.
+// and of S_x(m*); tallies of m* and of the classes; then mean and standard
+// error of order_cg and of stripe_count_rs, its tally), for error bars over seeds.
 #pragma once
 
 #include <string>
@@ -58,10 +78,21 @@ struct SweepOptions {
   bool video = false;                  // video.mp4 per point (off: thumbnails come from the dumps)
   bool progress = true;                // progress lines on stderr (bool)
   double window = 10.0;                // classification window at the end of each run (s)
-  double order_segregated = 0.25;      // order parameter above which a state is segregated (1)
+  double order_cg_segregated = 0.35;   // order_cg from which a state is segregated (1)
   double msd_glass = 0.05;             // msd over the window below which a state is arrested (D_b^2)
 };
 
 int sweep_command(const SweepOptions& options, const std::string& self_exe);
+
+// What a point's class rests on (the rules above).
+struct PhaseMeasures {
+  double order_cg = 0;      // coarse_segregation of the last frame (1)
+  int stripe_count_rs = 0;  // stripe_profile count of the last frame (stripe pairs)
+  double msd = 0;           // stroboscopic MSD of the big discs over the window (D_b^2); NaN if unknown
+  bool sqrt3_peak = false;  // g(r) over the window has the sqrt(3) D_b peak
+};
+
+// "M", "G", "LS" or "CS" by the rules above.
+std::string phase_class(const PhaseMeasures& m, const SweepOptions& o);
 
 }  // namespace trayseg
