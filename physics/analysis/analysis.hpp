@@ -76,9 +76,10 @@ namespace trayseg {
 // size bias of the per-pair cut-off; analyze's column order_cut uses 1.2 D_b).
 struct SegregationOptions {
   double neighbour_factor = 1.2;  // neighbour cut-off in units of the contact distance (1)
-  double cutoff = 0;              // one cut-off for every pair (cm); 0 = neighbour_factor x contact
   int shuffles = 4;               // label permutations averaged for the baseline (permutations, >= 1)
   std::uint64_t seed = 1;         // keys the permutations (integer, no unit)
+  double cutoff = 0;              // one cut-off for every pair (cm); 0 = neighbour_factor x contact
+                                  // (last member: {factor, shuffles, seed} keeps its meaning)
 };
 
 struct Segregation {
