@@ -19,6 +19,7 @@ add_executable(trayseg_tests
   physics/analysis/test_clusters_interface.cpp
   physics/analysis/test_displacement.cpp
   physics/analysis/test_mean_force.cpp
+  physics/analysis/test_stripe_measures.cpp
   # app/io: file formats
   app/io/test_scenario.cpp
   app/io/test_dump.cpp
@@ -36,6 +37,7 @@ add_executable(trayseg_tests
   app/studies/test_compare.cpp
   app/studies/test_depletion.cpp
   app/studies/test_sweep.cpp
+  app/studies/test_sweep_classes.cpp
   app/studies/test_stability.cpp
   app/studies/test_lammps_peer.cpp
   app/studies/test_export_lammps.cpp
