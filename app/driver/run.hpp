@@ -46,7 +46,7 @@ struct ResumeOptions {
 // and series.csv are cut back to their length at the checkpoint (after
 // checking that they still begin with what the run wrote) and continued, so
 // that they equal those of an uninterrupted run byte for byte with the
-// reference backend (Box2D: see box2d_backend.cpp, save()). The resumed part
+// reference backend (Box2D: see physics/box2d/box2d_checkpoint.cpp, save()). The resumed part
 // writes its video to video_part<k>.mp4 (k = 2, 3, ...), starting at the
 // checkpoint; video.mp4 stays as the first part wrote it. Exit codes as run;
 // a checkpoint that is refused is bad input (2), with the previous one

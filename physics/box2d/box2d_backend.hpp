@@ -63,8 +63,8 @@
 // at step 790 departed within 40 s); where a disc has several contacts at
 // once, the solver visits them in another order, the rounding differs
 // (1.9e-9 cm after one step at (0.34, 0.30), dt 1e-3) and chaos amplifies it
-// (0.2 cm after 100 steps, a few cm after 1000). tests/test_checkpoint.cpp
-// and tests/test_reliability.cpp measure it.
+// (0.2 cm after 100 steps, a few cm after 1000). tests/physics/box2d/test_box2d_checkpoint.cpp
+// and tests/app/driver/test_reliability.cpp measure it.
 #pragma once
 
 #include "physics/backend.hpp"

@@ -28,7 +28,7 @@ constexpr std::uint64_t kBlobTag = 0x3144324258534154ull;  // "TASXB2D1": Box2D 
 // changes the rounding of a disc with several contacts at once (a dense
 // state), so the trajectory then departs from the uninterrupted one by
 // float rounding, amplified by the chaos of the dynamics; discs without
-// contacts continue bit-identically (tests/test_checkpoint.cpp measures
+// contacts continue bit-identically (tests/physics/box2d/test_box2d_checkpoint.cpp measures
 // both; box2d_backend.hpp has the numbers).
 std::vector<std::uint8_t> Box2DBackend::save() const {
   const std::size_t n = body_.size();

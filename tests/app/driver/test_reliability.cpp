@@ -393,7 +393,7 @@ TEST(ReliabilityCli, GuardStopsABlownUpRunReproducibly) {
 }
 
 // Box2D: resume restores positions, velocities, step, fixed flags and
-// accumulators, not the contact cache (box2d_backend.cpp, save()). The
+// accumulators, not the contact cache (physics/box2d/box2d_checkpoint.cpp, save()). The
 // outputs up to the checkpoint are those of the uninterrupted run, the
 // resumed run has the same frames and rows; what follows departs from it.
 TEST(ReliabilityCli, Box2DResumeContinuesTheRun) {
