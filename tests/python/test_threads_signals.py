@@ -121,6 +121,10 @@ def test_one_simulation_is_used_by_one_thread_at_a_time():
 
 def test_ctrl_c_raises_keyboard_interrupt_and_the_simulation_stays_usable():
     sim = make()
+    # A process started in the background by a non-interactive shell (as CI
+    # may be) inherits SIGINT ignored, and Python then leaves it ignored:
+    # install Python's own handler, as an interactive session has it.
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     timer = threading.Timer(0.4, os.kill, (os.getpid(), signal.SIGINT))
     t0 = time.perf_counter()
     timer.start()
@@ -129,6 +133,7 @@ def test_ctrl_c_raises_keyboard_interrupt_and_the_simulation_stays_usable():
             sim.advance(1000.0)  # hours: only the signal ends it
     finally:
         timer.cancel()
+        signal.signal(signal.SIGINT, previous)
     wall = time.perf_counter() - t0
     print(f"measured: interrupted after {wall:.2f} s at step {sim.step}")
     assert wall < 0.4 + 2.0  # within a piece (~0.2 s of wall time) of the signal
