@@ -187,7 +187,7 @@ ResourceEstimate estimate_resources(const Scenario& s, const ResourceOptions& o)
 ResourceEstimate check_resources(const Scenario& s, const ResourceOptions& o, std::vector<std::string>* notes,
                                  std::vector<std::string>* warnings) {
   const ResourceEstimate e = estimate_resources(s, o);
-  const std::string discs = short_number(e.discs) + " discs";
+  const std::string discs = short_number(std::round(e.discs)) + " discs";  // the expected count, a whole number
   if (e.available > 0 && !(e.bytes <= kMemoryShare * e.available))
     throw ScenarioCombinationError(
         s.where() + ": " + (s.init_kind == "file" ? "the dump's " + discs + " (init.file)" : discs + " on the " +
