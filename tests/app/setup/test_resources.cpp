@@ -131,6 +131,12 @@ long status_kb(const char* key) {
 // reference backend and running 200 steps really take (resident memory
 // peak, reset before). Both scenes' estimates include the same base.
 TEST(Resources, EstimatePerDiscBoundsARealPackingAndBackend) {
+#if defined(__SANITIZE_ADDRESS__)
+  // ASan's allocator (redzones, quarantine) roughly doubles the resident
+  // memory (1199 B per disc against 655 estimated, measured in the asan
+  // preset): the bound is about the program's own allocator.
+  GTEST_SKIP() << "resident memory under AddressSanitizer is not the program's";
+#endif
   const Scenario s = load_scenario(kStripes, {"tray.Lx=160", "tray.Ly=80", "run.duration=0.0012"});
   const Scenario tiny = load_scenario(kStripes, {"species.big.count=1", "species.small.count=1"});
   const double per_disc =
