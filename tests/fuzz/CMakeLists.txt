@@ -9,18 +9,17 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 
 set(fuzz_flags -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g -O1)
+# The physics is compiled whole, from the list of the trayseg_physics target
+# (physics/CMakeLists.txt), so a new or split physics file cannot be missed.
+get_target_property(physics_sources trayseg_physics SOURCES)
+list(TRANSFORM physics_sources PREPEND ${PROJECT_SOURCE_DIR}/physics/)
 add_library(trayseg_fuzz_lib STATIC
   ${PROJECT_SOURCE_DIR}/app/io/scenario.cpp
   ${PROJECT_SOURCE_DIR}/app/setup/scenario_checks.cpp
   ${PROJECT_SOURCE_DIR}/app/io/dump.cpp
   ${PROJECT_SOURCE_DIR}/app/io/checkpoint.cpp
   ${PROJECT_SOURCE_DIR}/app/driver/guard.cpp
-  ${PROJECT_SOURCE_DIR}/physics/box2d/box2d_backend.cpp
-  ${PROJECT_SOURCE_DIR}/physics/box2d/box2d_checkpoint.cpp
-  ${PROJECT_SOURCE_DIR}/physics/box2d/box2d_diagnostics.cpp
-  ${PROJECT_SOURCE_DIR}/physics/box2d/box2d_step.cpp
-  ${PROJECT_SOURCE_DIR}/physics/reference/reference_backend.cpp
-  ${PROJECT_SOURCE_DIR}/physics/reference/neighbor_list.cpp
+  ${physics_sources}
 )
 target_compile_options(trayseg_fuzz_lib PUBLIC ${fuzz_flags})
 target_compile_definitions(trayseg_fuzz_lib PRIVATE TRAYSEG_VERSION="${PROJECT_VERSION}")
