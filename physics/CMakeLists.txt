@@ -6,6 +6,7 @@ add_library(trayseg_physics STATIC
   analysis/mean_force.cpp
   analysis/order_stripes.cpp
   analysis/pair_correlation.cpp
+  analysis/stationarity.cpp
   analysis/stripe_profile.cpp
   box2d/box2d_backend.cpp
   box2d/box2d_checkpoint.cpp

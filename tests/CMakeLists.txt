@@ -20,6 +20,7 @@ add_executable(trayseg_tests
   physics/analysis/test_displacement.cpp
   physics/analysis/test_mean_force.cpp
   physics/analysis/test_stripe_measures.cpp
+  physics/analysis/test_stationarity.cpp
   # app/io: file formats
   app/io/test_scenario.cpp
   app/io/test_dump.cpp

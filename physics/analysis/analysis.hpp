@@ -47,6 +47,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <utility>
 #include <vector>
@@ -537,6 +538,48 @@ double median(std::vector<double> v);
 GrowthFit fastest_growing_mode(const std::vector<double>& t,
                                const std::vector<std::vector<double>>& spectra, double t0,
                                double t1);
+
+// ---------------------------------------------------------------------------
+// Stationarity of a run (issue 21): when has the stripe pattern stopped
+// changing? From the frames' times t_k (s, increasing), real-space stripe
+// counts n_k (stripe_profile) and coarse-grained order o_k
+// (coarse_segregation), one value per frame.
+//
+// A stretch [t_s, t_end] (t_end = the last frame) is stationary when
+//   t_end - t_s >= window,
+//   n at t_s equals the stretch's most frequent count n*, and the frames
+//     with n = n* are at least `agreement` of the stretch's frames (short
+//     flickers during a merger or at a band's significance limit pass),
+//   the means of o over the stretch's first and second halves (split at
+//     its middle time) differ by at most `order_drift`.
+// The run is stationary since the earliest such t_s (a frame time). The
+// window is a property of the scene, not of one run: it must be longer than
+// the longest stretch a coarsening run held one count before changing again
+// (REPRODUCTION.md, "Coarsening", gives the window of the stripes scene and
+// the runs behind it). Not stationary: the frames span less than the
+// window, or no stretch passes; `reason` says which test the last window
+// failed.
+struct StationarityOptions {
+  double window = 300.0;      // shortest stationary stretch, ending at the last frame (s)
+  double agreement = 0.9;     // least share of the stretch's frames at its count n* (1)
+  double order_drift = 0.05;  // largest change of mean order_cg between the stretch's halves (1)
+};
+
+struct Stationarity {
+  bool stationary = false;
+  double since = std::numeric_limits<double>::quiet_NaN();  // t_s (s); NaN when not stationary
+  int count = -1;           // n* of the stretch (of the last window when not stationary)
+  double share = 0;         // its frames' share at n* (1)
+  double order_mean = 0;    // mean o over the stretch (1)
+  double order_change = 0;  // second half's mean o minus the first half's (1)
+  std::string reason;       // empty when stationary
+};
+
+// Throws std::invalid_argument when the three series differ in length, t is
+// not increasing or an option is out of range (window > 0, agreement in
+// (0, 1], order_drift >= 0).
+Stationarity stationarity(const std::vector<double>& t, const std::vector<int>& count,
+                          const std::vector<double>& order, const StationarityOptions& o = {});
 
 // ---------------------------------------------------------------------------
 // Mean force between two fixed discs and its potential (the depletion scene).
