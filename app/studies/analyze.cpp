@@ -107,6 +107,7 @@ void check_options(const AnalyzeOptions& o) {
   if (!(o.gr_rmax > o.gr_bin)) throw AnalyzeError("--gr-rmax must be larger than --gr-bin");
   positive("--psi6-cutoff", o.psi6_cutoff);
   positive("--interface-bin", o.interface_bin);
+  positive("--stationary-window", o.stationary_window);
   if (o.frequency < 0 || !std::isfinite(o.frequency)) throw AnalyzeError("--frequency must be >= 0 (Hz)");
   if (o.dt < 0 || !std::isfinite(o.dt)) throw AnalyzeError("--dt must be >= 0 (s)");
   if (o.cluster_min < 1) throw AnalyzeError("--cluster-min must be >= 1");

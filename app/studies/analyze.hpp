@@ -36,6 +36,8 @@
 #include <string>
 #include <vector>
 
+#include "physics/analysis/analysis.hpp"
+
 namespace trayseg {
 
 struct AnalyzeError : std::runtime_error {
@@ -56,6 +58,7 @@ struct AnalyzeOptions {
   double growth_from = -std::numeric_limits<double>::infinity();  // growth-rate window start (s)
   double growth_to = std::numeric_limits<double>::infinity();     // growth-rate window end (s)
   double average_from = std::numeric_limits<double>::quiet_NaN(); // g(r) average from this time (s); NaN = last half of the frames
+  double stationary_window = StationarityOptions{}.window;       // shortest stationary stretch at the end (s)
 };
 
 // The columns of analysis.csv, in order (units in analyze.cpp and analysis.json).

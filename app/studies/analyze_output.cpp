@@ -167,6 +167,43 @@ void write_tables(const OutputPaths& out, const Measured& m) {
   write_spectrum_csv(out.spectrum, m);
 }
 
+// stationarity() of the frames' stripe counts and order_cg: the frames of
+// known time, and with a drive only the stroboscopic ones (one phase of the
+// drive, as the MSD).
+nlohmann::json stationarity_json(const AnalyzeOptions& o, const Measured& m) {
+  const auto column = [](const char* name) {
+    return std::size_t(std::find(kAnalysisColumns.begin(), kAnalysisColumns.end(), name) - kAnalysisColumns.begin());
+  };
+  const std::size_t ct = column("t"), cs = column("stroboscopic"), cn = column("stripe_count_rs"),
+                    co = column("order_cg");
+  std::vector<double> t, order;
+  std::vector<int> count;
+  for (const Row& r : m.rows) {
+    if (!std::isfinite(r[ct].v) || r[cs].v != 1 || !std::isfinite(r[cn].v) || !std::isfinite(r[co].v)) continue;
+    if (!t.empty() && !(r[ct].v > t.back())) continue;
+    t.push_back(r[ct].v);
+    count.push_back(int(r[cn].v));
+    order.push_back(r[co].v);
+  }
+  StationarityOptions so;
+  so.window = o.stationary_window;
+  const Stationarity s = stationarity(t, count, order, so);
+  return {{"stationary", s.stationary},
+          {"since", json_number(s.since)},
+          {"stripe_count", s.count},
+          {"share_at_count", s.share},
+          {"order_cg_mean", s.order_mean},
+          {"order_cg_change", s.order_change},
+          {"reason", s.reason},
+          {"frames", t.size()},
+          {"rule", "the earliest frame t_s from which to the last frame (at least window s) the stripe count equals "
+                   "its most frequent value in at least agreement of the frames, starting at that value, and "
+                   "mean order_cg changes by at most order_drift between the halves; stroboscopic frames"},
+          {"window", so.window},
+          {"agreement", so.agreement},
+          {"order_drift", so.order_drift}};
+}
+
 nlohmann::json analysis_json(const AnalyzeOptions& o, const Loaded& in, const Measured& m) {
   nlohmann::json j;
   j["input"] = o.input;
@@ -196,6 +233,7 @@ nlohmann::json analysis_json(const AnalyzeOptions& o, const Loaded& in, const Me
   for (const Band& b : m.profile_final.bands)
     j["bands_final"].push_back({{"start", b.start}, {"width", b.width}, {"species", b.big ? "big" : "small"},
                                 {"peak", b.peak}, {"peak_standard_errors", json_number(b.peak_error)}});
+  j["stationarity"] = stationarity_json(o, m);
   j["conventions"] = {
       {"order", "big discs' like-neighbour fraction (contact distance x 1.2) against shuffled labels: mixed 0, segregated 1"},
       {"m_star", "argmax_m S_x(m) of the big discs, k = 2 pi m / Lx: stripe pairs; wavelength Lx / m_star"},

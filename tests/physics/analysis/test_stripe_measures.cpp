@@ -400,5 +400,49 @@ TEST(StripeMeasuresAnalyze, ColumnsAndBandsOfTheUnequalBands) {
   fs::remove_all(dir);
 }
 
+// analysis.json's stationarity: the discs of the three unequal stripe pairs
+// with their labels shuffled (no stripes) for 200 s, then the stripes to
+// 600 s (frames every 10 s, no drive: every frame counts). Stationary since
+// 200 s with the default 300-s window; not with a 500-s window.
+TEST(StripeMeasuresAnalyze, StationaritySinceTheLastChangeOfTheStripeCount) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / (std::to_string(::getpid()) + "_trayseg_stationarity");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const DiscState three = banded(kUnequal);
+  DiscState mixed = three;
+  std::vector<std::size_t> order(mixed.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::shuffle(order.begin(), order.end(), std::mt19937_64(7));
+  for (std::size_t i = 0; i < order.size(); ++i) {
+    mixed.species[i] = three.species[order[i]];
+    mixed.diameter[i] = three.diameter[order[i]];
+  }
+  ASSERT_EQ(stripe_profile(mixed, kLx).count, 0);
+  ASSERT_EQ(stripe_profile(three, kLx).count, 3);
+  {
+    std::ofstream f(dir / "dump.lammpstrj");
+    for (int k = 0; k <= 60; ++k) write_dump_frame(f, 10.0 * k, std::uint64_t(k), kLx, kLy, k < 20 ? mixed : three);
+  }
+  AnalyzeOptions o;
+  o.input = dir.string();
+  const auto stationarity_of = [&](const AnalyzeOptions& opt) {
+    std::ifstream js(analyze(opt).json);
+    return nlohmann::json::parse(js)["stationarity"];
+  };
+  const auto s = stationarity_of(o);
+  EXPECT_EQ(s["stationary"], true) << s.dump();
+  EXPECT_EQ(s["since"], 200.0);
+  EXPECT_EQ(s["stripe_count"], 3);
+  EXPECT_EQ(s["frames"], 61);
+  EXPECT_EQ(s["window"], 300.0);
+  o.stationary_window = 500;
+  const auto w = stationarity_of(o);
+  EXPECT_EQ(w["stationary"], false) << w.dump();
+  EXPECT_TRUE(w["since"].is_null());
+  EXPECT_NE(w["reason"].get<std::string>().find("stripe count changes"), std::string::npos);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace trayseg::test
