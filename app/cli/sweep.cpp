@@ -22,6 +22,9 @@ Subcommand add_sweep(CLI::App& app) {
   c->add_flag("--video", o->video, "a video.mp4 per point (default: none)");
   c->add_option("--window", o->window, "classification window at the end of each run (s)")
       ->check(positive_real())->capture_default_str();
+  c->add_option("--stationary-window", o->stationary_window,
+                "shortest stationary stretch at a run's end (s): phase_diagram.csv's stationary column")
+      ->check(positive_real())->capture_default_str();
   off_flag(c, "--no-progress", o->progress, "no progress lines on stderr");
   // Each point is a `trayseg run` of this very binary.
   return {c, [o] { return sweep_command(*o, std::filesystem::read_symlink("/proc/self/exe").string()); }};

@@ -56,6 +56,8 @@ struct Classified {
   double Sx = NAN, Sy = NAN, S_threshold = NAN;  // stripe_pattern peaks and significance threshold (1)
   double order_cg = NAN, big_band_mean = NAN;   // coarse_segregation (1), mean big-rich band width (cm)
   int m_star = 0, stripe_count_rs = 0;
+  bool stationary = false;          // stationarity() of the run's stroboscopic frames
+  double stationary_since = NAN;    // (s); NaN when not stationary
   std::string orientation = "none", structure = "none";
   DiscState final_state;
   Model model;
@@ -157,6 +159,20 @@ Classified classify(const fs::path& dir, const SweepOptions& o) {
   PairCorrelation g;
   bool have_g = false;
   StroboscopicMSD msd(s.Lx);
+  std::vector<double> strobe_t, strobe_order;
+  std::vector<int> strobe_count;
+  for (const DumpFrame& f : frames) {
+    if (!is_stroboscopic(f.time, frames.front().time, drive)) continue;
+    if (!strobe_t.empty() && !(f.time > strobe_t.back())) continue;
+    strobe_t.push_back(f.time);
+    strobe_count.push_back(stripe_profile(f.discs, s.Lx).count);
+    strobe_order.push_back(coarse_segregation(f.discs, s.Lx, s.Ly).order);
+  }
+  StationarityOptions so;
+  so.window = o.stationary_window;
+  const Stationarity stat = stationarity(strobe_t, strobe_count, strobe_order, so);
+  c.stationary = stat.stationary;
+  c.stationary_since = stat.since;
   for (const DumpFrame& f : frames) {
     if (f.time < last.time - o.window - 1e-9) continue;
     const PairCorrelation gf = big_pair_correlation(f.discs, s.Lx, s.Ly);
@@ -199,11 +215,12 @@ void write_ensemble(const fs::path& file, const std::vector<Axis>& axes, const s
     if (k != seed_axis) csv << axes[k].key << ",";
   csv << "seeds,completed,order_mean,order_sd,order_sem,m_star_mean,m_star_sd,m_star_sem,m_star_tally,"
          "Sx_peak_mean,Sx_peak_sem,class_tally,order_cg_mean,order_cg_sem,stripe_count_rs_mean,stripe_count_rs_sem,"
-         "stripe_count_rs_tally\n";
+         "stripe_count_rs_tally,stationary_seeds\n";
   for (const auto& [key, members] : groups) {
     std::vector<double> order, mstar, sx, cg, rs;
     std::map<int, int> mtally, rtally;
     std::map<std::string, int> ctally;
+    int stationary = 0;
     for (std::size_t i : members) {
       const Classified& c = res[i];
       if (c.status != "completed" || !c.have_state) continue;
@@ -215,6 +232,7 @@ void write_ensemble(const fs::path& file, const std::vector<Axis>& axes, const s
       rs.push_back(double(c.stripe_count_rs));
       ++rtally[c.stripe_count_rs];
       ++ctally[c.cls.empty() ? "-" : c.cls];
+      stationary += c.stationary ? 1 : 0;
     }
     std::size_t a = 0;
     for (std::size_t k = 0; k < axes.size(); ++k)
@@ -228,7 +246,8 @@ void write_ensemble(const fs::path& file, const std::vector<Axis>& axes, const s
     std::snprintf(buf, sizeof buf, "%zu,%zu,%.4g,%.3g,%.3g,%.4g,%.3g,%.3g,%s,%.4g,%.3g,%s", members.size(), o.n,
                   o.mean, o.sd, o.sem, m.mean, m.sd, m.sem, mt.c_str(), x.mean, x.sem, ct.c_str());
     csv << buf;
-    std::snprintf(buf, sizeof buf, ",%.4g,%.3g,%.4g,%.3g,%s\n", g.mean, g.sem, r.mean, r.sem, rt.c_str());
+    std::snprintf(buf, sizeof buf, ",%.4g,%.3g,%.4g,%.3g,%s,%d\n", g.mean, g.sem, r.mean, r.sem, rt.c_str(),
+                  stationary);
     csv << buf;
   }
 }
@@ -417,7 +436,7 @@ void write_phase_diagram(const fs::path& file, const std::vector<Axis>& axes, co
   csv << "point";
   for (const auto& a : axes) csv << "," << a.key;
   csv << ",status,class,order,m_star,Sx_peak,Sy_peak,S_threshold,orientation,structure,sqrt3_peak,psi6_local,"
-         "msd_over_Db2,t_end,wall_time,order_cg,stripe_count_rs,big_band_mean\n";
+         "msd_over_Db2,t_end,wall_time,order_cg,stripe_count_rs,big_band_mean,stationary,stationary_since\n";
   for (std::size_t i = 0; i < pts.size(); ++i) {
     const Classified& c = res[i];
     csv << pts[i].name;
@@ -427,7 +446,8 @@ void write_phase_diagram(const fs::path& file, const std::vector<Axis>& axes, co
                   c.status.c_str(), c.cls.c_str(), c.order, c.m_star, c.Sx, c.Sy, c.S_threshold,
                   c.orientation.c_str(), c.structure.c_str(), c.sqrt3, c.psi6, c.msd, c.t_end, c.wall);
     csv << buf;
-    std::snprintf(buf, sizeof buf, ",%.4g,%d,%.4g\n", c.order_cg, c.stripe_count_rs, c.big_band_mean);
+    std::snprintf(buf, sizeof buf, ",%.4g,%d,%.4g,%d,%.6g\n", c.order_cg, c.stripe_count_rs, c.big_band_mean,
+                  int(c.stationary), c.stationary_since);
     csv << buf;
   }
 }

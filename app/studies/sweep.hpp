@@ -31,6 +31,11 @@
 //   M  (mixed)                 not striped otherwise
 //   CS (crystalline stripes)   striped and g(r) has the sqrt(3) D_b peak
 //   LS (liquid stripes)        striped otherwise
+// Stationarity (stationarity(), physics/analysis/analysis.hpp: the stripe
+// count and order_cg of every stroboscopic frame, with stationary_window)
+// is reported beside the class, not folded into it: a class read before
+// the run is stationary is marked so in phase_diagram.csv (stationary = 0),
+// and ensemble.csv counts the stationary seeds.
 // Until issue 21 the rule was "S_x(m*) significant and order >= 0.25" with
 // the old neighbour order parameter, which reads 0.39-0.75 on driven mixed
 // states, so it excluded nothing, and S_x miscounts unequal stripes. The
@@ -56,16 +61,20 @@
 // sweep.json (the grid, per-point status), phase_diagram.csv (per point: the
 // grid values, class, order, m_star, Sx_peak, Sy_peak, S_threshold,
 // orientation, structure, sqrt3 peak, psi6, msd, wall time, then order_cg,
-// stripe_count_rs, big_band_mean) and phase_diagram.png (a thumbnail of each final state at its
+// stripe_count_rs, big_band_mean, stationary (0/1), stationary_since (s))
+// and phase_diagram.png (a thumbnail of each final state at its
 // place in the grid, labelled with its class). With a run.seed axis of two
 // or more seeds, also ensemble.csv: per setting of the other axes, the
 // seeds pooled (mean, sd and standard error of the order parameter, of m*
 // and of S_x(m*); tallies of m* and of the classes; then mean and standard
-// error of order_cg and of stripe_count_rs, its tally), for error bars over seeds.
+// error of order_cg and of stripe_count_rs, its tally, the stationary
+// seeds), for error bars over seeds.
 #pragma once
 
 #include <string>
 #include <vector>
+
+#include "physics/analysis/analysis.hpp"
 
 namespace trayseg {
 
@@ -78,6 +87,7 @@ struct SweepOptions {
   bool video = false;                  // video.mp4 per point (off: thumbnails come from the dumps)
   bool progress = true;                // progress lines on stderr (bool)
   double window = 10.0;                // classification window at the end of each run (s)
+  double stationary_window = StationarityOptions{}.window;  // shortest stationary stretch at a run's end (s)
   double order_cg_segregated = 0.35;   // order_cg from which a state is segregated (1)
   double msd_glass = 0.05;             // msd over the window below which a state is arrested (D_b^2)
 };
