@@ -12,6 +12,7 @@
 #include "app/studies/study_sampler.hpp"
 #include "app/util/format.hpp"
 #include "physics/analysis/moments.hpp"
+#include "physics/model/noise.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -97,10 +98,16 @@ double block_force(const DiscState& init, const Diagnostics& d, double Lx) {
   return F;
 }
 
+// The seed of the gap's run (depletion.hpp): the gap in whole nanometres.
+std::uint64_t gap_seed(std::uint64_t seed, double gap_cm) {
+  return derived_seed(seed, std::uint64_t(std::llround(gap_cm * 1e7)));
+}
+
 // One gap: equilibrate, then `blocks` blocks of run.duration / blocks,
 // each sampled at its end; the driver's guard checks the run as `trayseg run`'s.
-GapResult run_gap(const Scenario& s, double gap, double equilibrate, int blocks) {
+GapResult run_gap(Scenario s, double gap, double equilibrate, int blocks) {
   GapResult r;
+  s.seed = gap_seed(s.seed, gap);
   const DiscState init = build_fixed_pair_state(s, gap);
   r.small_discs = init.size() - 2;
   Simulation sim(make_backend(s, init, 1), study_options(guard_limits(s.init_max_overlap)));

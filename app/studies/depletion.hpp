@@ -5,7 +5,9 @@
 // units of kT = Gamma / mu_s.
 //
 // One run per gap, from its own packed start (build_fixed_pair_state), with
-// the scenario's seed: equilibrate for --equilibrate s, then average the
+// its own seed: derived_seed(run.seed, the gap in nm) (physics/model/noise.hpp)
+// for the packing and the noise, so the gaps are independent samples, and a
+// gap gives the same result whatever the other gaps asked for: equilibrate for --equilibrate s, then average the
 // force over run.duration s in --blocks blocks; the error bar is the
 // standard error of the block means (blocks of a few seconds are far longer
 // than the force's correlation time, ~tau_s = 0.09 s). Gaps run concurrently,

@@ -24,6 +24,19 @@ struct Pair2 {
   double x, y;
 };
 
+// A seed for an independent sub-run `index` of a run seeded `seed`
+// (splitmix64 of both): nearby seeds and indices give unrelated Philox keys,
+// so sub-run k of seed 1 shares no stream with sub-run k - 1 of seed 2.
+constexpr std::uint64_t splitmix64(std::uint64_t z) {
+  z += 0x9e3779b97f4a7c15ull;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+  return z ^ (z >> 31);
+}
+constexpr std::uint64_t derived_seed(std::uint64_t seed, std::uint64_t index) {
+  return splitmix64(splitmix64(seed) ^ splitmix64(index + 0x6a09e667f3bcc909ull));
+}
+
 class CounterRng {
  public:
   explicit CounterRng(std::uint64_t seed) {

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include <cstdio>
 
 namespace trayseg::test {
@@ -75,6 +77,29 @@ TEST(CounterRng, PureFunctionOfKey) {
   EXPECT_EQ(x.y, y.y);
   EXPECT_NE(x.x, z.x);
   EXPECT_NE(x.x, w.x);
+}
+
+// Sub-run seeds (derived_seed): distinct over a block of seeds and indices,
+// with no diagonal coincidences (sub-run k of seed s is not sub-run k - 1 of
+// seed s + 1, as seed + index would give), and their streams uncorrelated.
+TEST(DerivedSeed, DistinctAndUnrelatedStreams) {
+  std::set<std::uint64_t> seen;
+  for (std::uint64_t s = 0; s < 64; ++s)
+    for (std::uint64_t k = 0; k < 64; ++k) seen.insert(derived_seed(s, k));
+  EXPECT_EQ(seen.size(), 64u * 64u);
+  EXPECT_NE(derived_seed(1, 5), derived_seed(2, 4));
+  EXPECT_NE(derived_seed(1, 5), derived_seed(5, 1));
+  // Neighbouring sub-runs: the correlation of 20000 Gaussian draws is noise.
+  const CounterRng a(derived_seed(1, 0)), b(derived_seed(1, 1));
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::uint64_t n = 0; n < 20000; ++n) {
+    const double x = a.pair(n, 0, NoiseStream::TrayNoise, NoiseDistribution::Gaussian).x;
+    const double y = b.pair(n, 0, NoiseStream::TrayNoise, NoiseDistribution::Gaussian).x;
+    sab += x * y;
+    saa += x * x;
+    sbb += y * y;
+  }
+  EXPECT_LT(std::abs(sab / std::sqrt(saa * sbb)), 4 / std::sqrt(20000.0));  // 4 standard errors
 }
 
 // With Gamma = 0 the bath draws nothing and the noise never acts.
