@@ -243,13 +243,17 @@ int depletion_command(const DepletionOptions& o) {
     for (std::size_t j = k; j < gaps.size(); ++j) var_v[k] += w[j] * w[j] * res[j].force_err * res[j].force_err;
   }
   const double kT = s.Gamma / s.small.drag;  // erg
+  double kT_measured = 0;                     // the bath's, mean over the gaps (erg)
+  for (const auto& r : res) kT_measured += r.kT_small / double(res.size());
   {
     std::ofstream csv(out / "depletion.csv");
-    csv << "gap_cm,force_dyn,force_err_dyn,V_over_kT,V_err_over_kT,small_discs,kT_small_measured_erg\n";
+    csv << "gap_cm,force_dyn,force_err_dyn,V_over_kT,V_err_over_kT,small_discs,kT_small_measured_erg,"
+           "V_over_kT_bath,V_err_over_kT_bath\n";
     char buf[256];
     for (std::size_t k = 0; k < gaps.size(); ++k) {
-      std::snprintf(buf, sizeof buf, "%.6g,%.6g,%.6g,%.6g,%.6g,%zu,%.6g\n", gaps[k], F[k], res[k].force_err,
-                    V[k] / kT, std::sqrt(var_v[k]) / kT, res[k].small_discs, res[k].kT_small);
+      std::snprintf(buf, sizeof buf, "%.6g,%.6g,%.6g,%.6g,%.6g,%zu,%.6g,%.6g,%.6g\n", gaps[k], F[k],
+                    res[k].force_err, V[k] / kT, std::sqrt(var_v[k]) / kT, res[k].small_discs, res[k].kT_small,
+                    V[k] / kT_measured, std::sqrt(var_v[k]) / kT_measured);
       csv << buf;
     }
   }
@@ -264,8 +268,6 @@ int depletion_command(const DepletionOptions& o) {
   j["backend"] = s.backend;
   j["status"] = "completed";
   j["kT_erg"] = kT;
-  double kT_measured = 0;
-  for (const auto& r : res) kT_measured += r.kT_small / double(res.size());
   // Inelastic collisions (e < 1) cool the dense bath below Gamma/mu_s.
   j["kT_small_measured_erg"] = kT_measured;
   j["small_diameter_cm"] = s.small.diameter;
@@ -276,6 +278,11 @@ int depletion_command(const DepletionOptions& o) {
   j["V_max_gap_cm"] = gaps[kmax];
   j["V_min_over_kT"] = V[kmin] / kT;
   j["V_min_gap_cm"] = gaps[kmin];
+  // The same in units of the bath's measured kT (the mean over the gaps).
+  j["V0_over_kT_bath"] = V.front() / kT_measured;
+  j["V0_err_over_kT_bath"] = std::sqrt(var_v.front()) / kT_measured;
+  j["V_max_over_kT_bath"] = V[kmax] / kT_measured;
+  j["V_min_over_kT_bath"] = V[kmin] / kT_measured;
   j["paper"] = "V has a maximum near r = D_s = 0.7 cm; |V(0)| / kT < 1 (Fig. 2)";
   j["gaps"] = gaps.size();
   j["equilibrate_s"] = o.equilibrate;

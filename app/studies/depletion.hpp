@@ -25,7 +25,9 @@
 // Outputs in DIR (default runs/depletion_<scenario name>):
 //   depletion.csv   gap_cm, force_dyn, force_err_dyn, V_over_kT, V_err_over_kT,
 //                   small_discs, kT_small_measured_erg (per gap: the bath's
-//                   kT from M <|v - <v>|^2> / 2, mean of the block-end samples)
+//                   kT from M <|v - <v>|^2> / 2, mean of the block-end samples),
+//                   V_over_kT_bath, V_err_over_kT_bath (V in units of the
+//                   bath's measured kT, the mean of that column over the gaps)
 //   depletion.json  status ("completed" or "failed"), kT (= Gamma / mu_s, the unit of V) and the bath's measured kT, the maximum and minimum of V/kT and their gaps,
 //                   V(0)/kT, settings, wall time; the paper's expectation
 //   depletion.png   F(r) and V(r)/kT (gnuplot; depletion.gp beside it)
