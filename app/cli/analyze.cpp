@@ -27,7 +27,7 @@ Subcommand add_analyze(CLI::App& app) {
   c->add_option("--growth-to", o->growth_to, "interface growth-rate window end (s)");
   c->add_option("--average-from", o->average_from, "average g(r) over the frames from this time (s; default: the last half)");
   c->add_option("--stationary-window", o->stationary_window,
-                "shortest stationary stretch at the run's end (s, default 300; analysis.json \"stationarity\")");
+                "shortest stationary stretch at the run's end (s, default 500; analysis.json \"stationarity\")");
   return {c, [o] { return analyze_command(*o); }};
 }
 

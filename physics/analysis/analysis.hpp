@@ -556,11 +556,12 @@ GrowthFit fastest_growing_mode(const std::vector<double>& t,
 // window is a property of the scene, not of one run: it must be longer than
 // the longest stretch a coarsening run held one count before changing again
 // (REPRODUCTION.md, "Coarsening", gives the window of the stripes scene and
-// the runs behind it). Not stationary: the frames span less than the
+// the runs behind it: seed 5 held 5 stripe pairs from ~70 to 525 s, so the
+// default window is 500 s). Not stationary: the frames span less than the
 // window, or no stretch passes; `reason` says which test the last window
 // failed.
 struct StationarityOptions {
-  double window = 300.0;      // shortest stationary stretch, ending at the last frame (s)
+  double window = 500.0;      // shortest stationary stretch, ending at the last frame (s)
   double agreement = 0.9;     // least share of the stretch's frames at its count n* (1)
   double order_drift = 0.05;  // largest change of mean order_cg between the stretch's halves (1)
 };

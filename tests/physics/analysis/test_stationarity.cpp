@@ -53,7 +53,7 @@ TEST(Stationarity, CoarseningThatSettlesIsStationarySinceTheLastMerger) {
 }
 
 TEST(Stationarity, APlateauShorterThanTheWindowIsNotStationary) {
-  // The last merger 250 s before the end: the window is 300 s.
+  // The last merger 250 s before the end: the window is 500 s.
   const Series s = series(650, 1, [](double t) { return t < 400 ? 3 : 2; }, flat);
   const Stationarity r = stationarity(s.t, s.count, s.order);
   EXPECT_FALSE(r.stationary);
@@ -111,7 +111,7 @@ TEST(Stationarity, ARunShorterThanTheWindowIsNotStationary) {
   const Series s = series(100, 0.5, [](double) { return 3; }, flat);
   const Stationarity r = stationarity(s.t, s.count, s.order);
   EXPECT_FALSE(r.stationary);
-  EXPECT_NE(r.reason.find("less than the window of 300 s"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("less than the window of 500 s"), std::string::npos) << r.reason;
   const Stationarity e = stationarity({}, {}, {});
   EXPECT_FALSE(e.stationary);
 }

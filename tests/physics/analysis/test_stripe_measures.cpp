@@ -403,7 +403,7 @@ TEST(StripeMeasuresAnalyze, ColumnsAndBandsOfTheUnequalBands) {
 // analysis.json's stationarity: the discs of the three unequal stripe pairs
 // with their labels shuffled (no stripes) for 200 s, then the stripes to
 // 600 s (frames every 10 s, no drive: every frame counts). Stationary since
-// 200 s with the default 300-s window; not with a 500-s window.
+// 200 s with a 300-s window; not with the default, 500 s.
 TEST(StripeMeasuresAnalyze, StationaritySinceTheLastChangeOfTheStripeCount) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::temp_directory_path() / (std::to_string(::getpid()) + "_trayseg_stationarity");
@@ -426,6 +426,7 @@ TEST(StripeMeasuresAnalyze, StationaritySinceTheLastChangeOfTheStripeCount) {
   }
   AnalyzeOptions o;
   o.input = dir.string();
+  o.stationary_window = 300;
   const auto stationarity_of = [&](const AnalyzeOptions& opt) {
     std::ifstream js(analyze(opt).json);
     return nlohmann::json::parse(js)["stationarity"];
@@ -436,7 +437,8 @@ TEST(StripeMeasuresAnalyze, StationaritySinceTheLastChangeOfTheStripeCount) {
   EXPECT_EQ(s["stripe_count"], 3);
   EXPECT_EQ(s["frames"], 61);
   EXPECT_EQ(s["window"], 300.0);
-  o.stationary_window = 500;
+  o.stationary_window = AnalyzeOptions{}.stationary_window;
+  EXPECT_EQ(o.stationary_window, 500);
   const auto w = stationarity_of(o);
   EXPECT_EQ(w["stationary"], false) << w.dump();
   EXPECT_TRUE(w["since"].is_null());
