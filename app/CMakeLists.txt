@@ -48,6 +48,7 @@ add_library(trayseg_app STATIC
   studies/compare_video.cpp
   studies/depletion.cpp
   studies/export_lammps.cpp
+  studies/frame_measures.cpp
   studies/lammps_peer.cpp
   studies/stability.cpp
   studies/sweep.cpp

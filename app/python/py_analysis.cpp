@@ -1,23 +1,18 @@
-// trayseg.analyze: the measures of physics/analysis/analysis.hpp of one
-// state, with the options and defaults of `trayseg analyze`.
+// trayseg.analyze: the measures of one state that `trayseg analyze` writes
+// per frame (measure_frame, app/studies/frame_measures.hpp), with its
+// options and defaults.
 #include "app/python/py_analysis.hpp"
 
 #include "app/python/py_state.hpp"
 #include "app/python/session.hpp"
-#include "physics/analysis/analysis.hpp"
-#include "physics/analysis/observables.hpp"
+#include "app/studies/frame_measures.hpp"
 
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
 
-#include <cmath>
-#include <limits>
-
 namespace trayseg::python {
 
 namespace {
-
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 py::array_t<double> array_of(const std::vector<double>& v) {
   py::array_t<double> a(py::ssize_t(v.size()));
@@ -25,65 +20,44 @@ py::array_t<double> array_of(const std::vector<double>& v) {
   return a;
 }
 
-struct Options {
-  double neighbour_factor, psi6_cutoff, gr_bin, gr_rmax;
-  int shuffles;
-  std::uint64_t seed;
-};
-
-void order_and_stripes(const DiscState& d, double Lx, double Ly, const Options& o, std::size_t nb, py::dict& out) {
-  SegregationOptions so;
-  so.neighbour_factor = o.neighbour_factor;
-  so.shuffles = o.shuffles;
-  so.seed = o.seed;
-  const Segregation seg = segregation_order(d, Lx, Ly, so);
-  out["order"] = seg.order;
-  out["like"] = seg.like;
-  out["like_shuffled"] = seg.like_shuffled;
-  out["big_counted"] = seg.big_counted;
-  const StructureFactor sf = big_structure_factor(d, Lx, Ly);
-  const StripePattern sp = stripe_pattern(sf, Lx);
-  std::vector<double> kx(sf.Sx.size());
+// order .. orientation, with the structure factor's arrays.
+void order_and_stripes(const FrameMeasures& f, double Lx, py::dict& out) {
+  out["order"] = f.segregation.order;
+  out["like"] = f.segregation.like;
+  out["like_shuffled"] = f.segregation.like_shuffled;
+  out["big_counted"] = f.segregation.big_counted;
+  std::vector<double> kx(f.structure_factor.Sx.size());
   for (std::size_t m = 0; m < kx.size(); ++m) kx[m] = 2 * kPi * double(m + 1) / Lx;
   out["kx"] = array_of(kx);
-  out["Sx"] = array_of(sf.Sx);
-  out["Sy"] = array_of(sf.Sy);
-  out["m_star"] = nb ? double(sp.m_star) : kNaN;
-  out["wavelength"] = nb ? sp.wavelength : kNaN;
-  out["Sx_peak"] = nb ? sp.Sx_peak : kNaN;
-  out["my_star"] = nb ? double(sp.my_star) : kNaN;
-  out["Sy_peak"] = nb ? sp.Sy_peak : kNaN;
-  out["stripe_threshold"] = sp.threshold;
-  out["orientation"] = to_string(sp.orientation);
+  out["Sx"] = array_of(f.structure_factor.Sx);
+  out["Sy"] = array_of(f.structure_factor.Sy);
+  out["m_star"] = f.m_star();
+  out["wavelength"] = f.wavelength();
+  out["Sx_peak"] = f.Sx_peak();
+  out["my_star"] = f.my_star();
+  out["Sy_peak"] = f.Sy_peak();
+  out["stripe_threshold"] = f.stripes.threshold;
+  out["orientation"] = to_string(f.stripes.orientation);
 }
 
-void local_structure(const DiscState& d, double Lx, double Ly, const Options& o, std::size_t nb, py::dict& out) {
-  const BondOrder bo = big_bond_order(d, Lx, Ly, o.psi6_cutoff);
-  out["psi6_global"] = bo.global;
-  out["psi6_local"] = bo.local;
-  out["psi6_neighbours"] = bo.mean_neighbours;
-  PairCorrelation g;
-  StructureTest st;
-  if (nb > 0) {
-    PairCorrelationOptions go;
-    go.bin_width = o.gr_bin;
-    go.r_max = o.gr_rmax;
-    g = big_pair_correlation(d, Lx, Ly, go);
-    st = classify_structure(g);
-  }
-  out["r"] = array_of(g.r);
-  out["g"] = array_of(g.g);
-  out["g_error"] = array_of(g.g_error);
-  out["D_b"] = nb ? g.D_b : kNaN;
-  out["phase"] = to_string(st.phase);
-  out["first_peak_r"] = nb ? st.first.r : kNaN;
-  out["first_peak_height"] = nb ? st.first.height : kNaN;
-  out["sqrt3_peak_r"] = st.sqrt3.height > 0 ? st.sqrt3.r : kNaN;
-  out["sqrt3_peak_height"] = st.sqrt3.height > 0 ? st.sqrt3.height : kNaN;
-  out["has_sqrt3_peak"] = st.has_sqrt3_peak;
+// psi6 .. has_sqrt3_peak, with g(r)'s arrays.
+void local_structure(const FrameMeasures& f, py::dict& out) {
+  out["psi6_global"] = f.bond_order.global;
+  out["psi6_local"] = f.bond_order.local;
+  out["psi6_neighbours"] = f.bond_order.mean_neighbours;
+  out["r"] = array_of(f.g.r);
+  out["g"] = array_of(f.g.g);
+  out["g_error"] = array_of(f.g.g_error);
+  out["D_b"] = f.D_b();
+  out["phase"] = to_string(f.structure.phase);
+  out["first_peak_r"] = f.g_peak1_r();
+  out["first_peak_height"] = f.g_peak1();
+  out["sqrt3_peak_r"] = f.g_sqrt3_r();
+  out["sqrt3_peak_height"] = f.g_sqrt3();
+  out["has_sqrt3_peak"] = f.structure.has_sqrt3_peak;
 }
 
-py::dict analyze(const py::object& state, const py::object& model, const Options& o) {
+py::dict analyze(const py::object& state, const py::object& model, const FrameOptions& o) {
   const bool snapshot = py::isinstance<PyState>(state);
   if (!snapshot && model.is_none())
     throw py::type_error("analyze: a dict of arrays needs the model (the tray Lx, Ly): analyze(state, sim.model)");
@@ -101,25 +75,25 @@ py::dict analyze(const py::object& state, const py::object& model, const Options
     Lx = m.Lx;
     Ly = m.Ly;
   }
-  if (!(o.shuffles >= 1)) throw std::invalid_argument("shuffles must be >= 1 (permutations)");
-  if (!(o.gr_bin > 0) || !(o.gr_rmax > o.gr_bin)) throw std::invalid_argument("need 0 < gr_bin < gr_rmax (units of D_b)");
-  std::size_t nb = 0;
-  for (std::uint8_t s : d.species) nb += s == 0;
+  if (!(o.segregation.shuffles >= 1)) throw std::invalid_argument("shuffles must be >= 1 (permutations)");
+  if (!(o.g_r.bin_width > 0) || !(o.g_r.r_max > o.g_r.bin_width))
+    throw std::invalid_argument("need 0 < gr_bin < gr_rmax (units of D_b)");
+  const Model* kinetics = model.is_none() ? nullptr : &model.cast<const Model&>();
+  const FrameMeasures f = measure_frame(d, Lx, Ly, kinetics, o);
   py::dict out;
   if (snapshot) {
     out["time"] = state.cast<const PyState&>().time;
     out["step"] = state.cast<const PyState&>().step;
   }
   out["discs"] = d.size();
-  out["big"] = nb;
-  order_and_stripes(d, Lx, Ly, o, nb, out);
-  local_structure(d, Lx, Ly, o, nb, out);
-  if (!model.is_none()) {
-    const auto k = species_kinetics(d, model.cast<const Model&>());
-    out["kT_big"] = k[0].count ? k[0].kT : kNaN;
-    out["kT_small"] = k[1].count ? k[1].kT : kNaN;
-    out["mean_vx_big"] = k[0].count ? k[0].mean_vx : kNaN;
-    out["mean_vx_small"] = k[1].count ? k[1].mean_vx : kNaN;
+  out["big"] = f.big;
+  order_and_stripes(f, Lx, out);
+  local_structure(f, out);
+  if (f.kinetics) {
+    out["kT_big"] = f.kT(0);
+    out["kT_small"] = f.kT(1);
+    out["mean_vx_big"] = f.mean_vx(0);
+    out["mean_vx_small"] = f.mean_vx(1);
   }
   return out;
 }
@@ -131,7 +105,14 @@ void bind_analysis(py::module_& m) {
       "analyze",
       [](const py::object& state, const py::object& model, double neighbour_factor, int shuffles,
          std::uint64_t seed, double gr_bin, double gr_rmax, double psi6_cutoff) {
-        return analyze(state, model, Options{neighbour_factor, psi6_cutoff, gr_bin, gr_rmax, shuffles, seed});
+        FrameOptions o;
+        o.segregation.neighbour_factor = neighbour_factor;
+        o.segregation.shuffles = shuffles;
+        o.segregation.seed = seed;
+        o.psi6_cutoff = psi6_cutoff;
+        o.g_r.bin_width = gr_bin;
+        o.g_r.r_max = gr_rmax;
+        return analyze(state, model, o);
       },
       py::arg("state"), py::arg("model") = py::none(), py::kw_only(), py::arg("neighbour_factor") = 1.2,
       py::arg("shuffles") = 4, py::arg("seed") = 1, py::arg("gr_bin") = 0.05, py::arg("gr_rmax") = 4.0,

@@ -4,8 +4,8 @@
 #include "app/io/dump.hpp"
 #include "app/io/scenario.hpp"
 #include "app/studies/analyze_detail.hpp"
+#include "app/studies/frame_measures.hpp"
 #include "physics/analysis/analysis.hpp"
-#include "physics/analysis/observables.hpp"
 
 #define TOML_EXCEPTIONS 1
 #include <toml++/toml.h>
@@ -217,69 +217,52 @@ struct RowWriter {
   void txt(const std::string& s) { row[c++].text = s; }
 };
 
+// The measures of frame k that trayseg.analyze shares (frame_measures.hpp).
+FrameMeasures frame_measures(const AnalyzeOptions& o, const Loaded& in, std::size_t k) {
+  FrameOptions fo;
+  fo.psi6_cutoff = o.psi6_cutoff;
+  fo.g_r.bin_width = o.gr_bin;
+  fo.g_r.r_max = o.gr_rmax;
+  try {
+    return measure_frame(in.frames[k].discs, in.Lx, in.Ly, in.model ? &*in.model : nullptr, fo);
+  } catch (const std::invalid_argument& e) {
+    // check_options has passed: only g(r) refuses a frame (Ly not larger than D_b, no bin below Lx/2).
+    throw AnalyzeError(in.where.dump.string() + ": g(r): " + e.what());
+  }
+}
+
 // order .. orientation.
-void order_and_stripes(const DiscState& d, const Loaded& in, std::size_t nb, RowWriter& r) {
-  const Segregation seg = segregation_order(d, in.Lx, in.Ly);
-  r.num(seg.order);
-  r.num(seg.like);
-  r.num(seg.like_shuffled);
-  const StructureFactor sf = big_structure_factor(d, in.Lx, in.Ly);
-  const StripePattern sp = stripe_pattern(sf, in.Lx);
-  r.num(nb ? double(sp.m_star) : kNaN);
-  r.num(nb ? sp.wavelength : kNaN);
-  r.num(nb ? sp.Sx_peak : kNaN);
-  r.num(nb ? double(sp.my_star) : kNaN);
-  r.num(nb ? sp.Sy_peak : kNaN);
-  r.txt(to_string(sp.orientation));
+void order_and_stripes(const FrameMeasures& f, RowWriter& r) {
+  for (double v : {f.segregation.order, f.segregation.like, f.segregation.like_shuffled, f.m_star(), f.wavelength(),
+                   f.Sx_peak(), f.my_star(), f.Sy_peak()})
+    r.num(v);
+  r.txt(to_string(f.stripes.orientation));
 }
 
 // psi6_global .. structure; frame k's g(r) into the average and the final one.
-void local_structure(const AnalyzeOptions& o, const Loaded& in, std::size_t k, std::size_t nb, RowWriter& r,
-                     Measured& m) {
-  const DiscState& d = in.frames[k].discs;
-  const BondOrder bo = big_bond_order(d, in.Lx, in.Ly, o.psi6_cutoff);
-  r.num(bo.global);
-  r.num(bo.local);
-  r.num(bo.mean_neighbours);
-  PairCorrelation g;
-  StructureTest st;
-  if (nb > 0) {
-    PairCorrelationOptions gopt;
-    gopt.bin_width = o.gr_bin;
-    gopt.r_max = o.gr_rmax;
+void local_structure(const Loaded& in, std::size_t k, const FrameMeasures& f, RowWriter& r, Measured& m) {
+  for (double v : {f.bond_order.global, f.bond_order.local, f.bond_order.mean_neighbours}) r.num(v);
+  if (f.big > 0) {
     try {
-      g = big_pair_correlation(d, in.Lx, in.Ly, gopt);
-    } catch (const std::invalid_argument& e) {
-      throw AnalyzeError(in.where.dump.string() + ": g(r): " + e.what());
-    }
-    st = classify_structure(g);
-    try {
-      if (k >= in.average_first) m.g_mean.add(g);
+      if (k >= in.average_first) m.g_mean.add(f.g);
     } catch (const std::invalid_argument&) {
       throw AnalyzeError(in.where.dump.string() + ": frame " + std::to_string(k) +
                          ": the big discs' mean diameter differs from the earlier frames' (g(r) bins in D_b)");
     }
-    if (k + 1 == in.frames.size()) m.g_final = g;
+    if (k + 1 == in.frames.size()) m.g_final = f.g;
   }
-  r.num(nb ? st.first.r : kNaN);
-  r.num(nb ? st.first.height : kNaN);
-  {
-    const std::size_t ks = nb ? std::size_t(std::sqrt(3.0) * g.D_b / g.bin_width) : 0;
-    r.num(nb && ks < g.g.size() ? g.g[ks] : kNaN);
-  }
-  r.num(st.sqrt3.height > 0 ? st.sqrt3.r : kNaN);
-  r.num(st.sqrt3.height > 0 ? st.sqrt3.height : kNaN);
-  r.num(st.sqrt3.height > 0 ? st.sqrt3_prominence : kNaN);
-  r.num(nb ? double(st.has_sqrt3_peak) : kNaN);
-  r.txt(to_string(st.phase));
+  for (double v : {f.g_peak1_r(), f.g_peak1(), f.g_at_sqrt3(), f.g_sqrt3_r(), f.g_sqrt3(), f.g_sqrt3_prominence(),
+                   f.sqrt3_peak()})
+    r.num(v);
+  r.txt(to_string(f.structure.phase));
 }
 
 // stroboscopic .. kT_small.
-void motion(const Loaded& in, std::size_t k, StroboscopicMSD& msd, RowWriter& r, Measured& m) {
-  const DiscState& d = in.frames[k].discs;
+void motion(const Loaded& in, std::size_t k, const FrameMeasures& f, StroboscopicMSD& msd, RowWriter& r,
+            Measured& m) {
   const bool strobe = is_stroboscopic(in.times[k], in.times[0], in.frequency);
   if (strobe) {
-    msd.add(d);
+    msd.add(in.frames[k].discs);
     ++m.msd_frames;
   }
   r.num(double(strobe));
@@ -287,14 +270,8 @@ void motion(const Loaded& in, std::size_t k, StroboscopicMSD& msd, RowWriter& r,
   r.num(strobe ? mv.all : kNaN);
   r.num(strobe ? mv.big : kNaN);
   r.num(strobe ? mv.small : kNaN);
-  if (in.model) {
-    const auto kin = species_kinetics(d, *in.model);
-    r.num(kin[0].count ? kin[0].kT : kNaN);
-    r.num(kin[1].count ? kin[1].kT : kNaN);
-  } else {
-    r.num(kNaN);
-    r.num(kNaN);
-  }
+  r.num(f.kT(0));
+  r.num(f.kT(1));
 }
 
 // clusters .. interface_invalid_bins; the interface spectrum of frame k.
@@ -360,17 +337,15 @@ Measured measure(const AnalyzeOptions& o, const Loaded& in) {
   Measured m;
   StroboscopicMSD msd(in.Lx);
   for (std::size_t k = 0; k < in.frames.size(); ++k) {
-    const DiscState& d = in.frames[k].discs;
+    const FrameMeasures f = frame_measures(o, in, k);
     RowWriter r;
     r.num(in.times[k]);
     r.num(double(in.frames[k].step));
-    std::size_t nb = 0;
-    for (auto s : d.species) nb += s == 0;
-    r.num(double(nb));
-    r.num(double(in.discs - nb));
-    order_and_stripes(d, in, nb, r);
-    local_structure(o, in, k, nb, r, m);
-    motion(in, k, msd, r, m);
+    r.num(double(f.big));
+    r.num(double(f.small));
+    order_and_stripes(f, r);
+    local_structure(in, k, f, r, m);
+    motion(in, k, f, msd, r, m);
     clusters_and_interface(o, in, k, r, m);
     stripe_measures(in, k, r, m);
     m.rows.push_back(std::move(r.row));
