@@ -1,19 +1,27 @@
 // Shared builders for the tests: the paper's model with switches for the
-// parts a test isolates, and small hand-made states.
+// parts a test isolates, small hand-made states; and for the tests that run
+// the binary: scenarios, temporary folders unique to the process, the exit
+// code of a command, files read back.
 #pragma once
 
 #include "app/studies/accuracy.hpp"
 #include "physics/backend.hpp"
 #include "physics/analysis/observables.hpp"
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 namespace trayseg::test {
-
 
 // The paper's parameters (physics.md) with drive and noise as asked.
 inline Model paper_model(double dt, bool drive, bool noise) {
@@ -83,6 +91,84 @@ struct EnergyMoments {
 // sin(w t) (rad); the one `trayseg accuracy` uses (app/studies/accuracy.hpp).
 using Fit = trayseg::accuracy::Sinusoid;
 using trayseg::accuracy::fit_sinusoid;
+
+// The repository's stripes scenario (scenarios/stripes.toml).
+inline const std::string kStripes = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
+
+// A scenario file's text with the keys it needs and the defaults for the
+// rest: 1 s, area fractions 0.30 big and 0.34 small.
+inline const std::string kBaseScenario = R"(
+[run]
+duration = 1.0
+[species.big]
+area_fraction = 0.30
+[species.small]
+area_fraction = 0.34
+)";
+
+// A path in the temporary folder, unique to this process: the test
+// processes of ctest -j, and those of other build folders, run beside it.
+inline std::filesystem::path temp_path(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("trayseg_test_" + std::to_string(::getpid()) + "_" + name);
+}
+
+// temp_path(name), with what an earlier test left there removed.
+inline std::filesystem::path fresh_dir(const std::string& name) {
+  const std::filesystem::path d = temp_path(name);
+  std::filesystem::remove_all(d);
+  return d;
+}
+
+// fresh_dir(name), made as an empty folder.
+inline std::filesystem::path empty_dir(const std::string& name) {
+  const std::filesystem::path d = fresh_dir(name);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+// Exit code of a shell command (-1 when a signal ended it).
+inline int shell(const std::string& cmd) {
+  const int rc = std::system(cmd.c_str());
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+// The shell redirection that discards a command's stdout and stderr.
+inline const std::string kDiscardOutput = ">/dev/null 2>&1";
+
+// Exit code of `trayseg ARGS`, its output redirected as `redirect` says
+// (the default discards stderr only).
+inline int run_trayseg(const std::string& args, const std::string& redirect = "2>/dev/null") {
+  return shell(std::string(TRAYSEG_BINARY) + " " + args + " " + redirect);
+}
+
+// A file's bytes ("" when it cannot be read).
+inline std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+// A file's lines.
+inline std::vector<std::string> lines_of(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::vector<std::string> out;
+  for (std::string l; std::getline(in, l);) out.push_back(l);
+  return out;
+}
+
+// A CSV file as rows of cells; a line ending in ',' has an empty last cell.
+inline std::vector<std::vector<std::string>> read_csv_cells(const std::filesystem::path& p) {
+  std::vector<std::vector<std::string>> rows;
+  for (const std::string& line : lines_of(p)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (!line.empty() && line.back() == ',') cells.push_back("");
+    rows.push_back(cells);
+  }
+  return rows;
+}
 
 // Standard output of a shell command.
 inline std::string run_capture(const std::string& cmd) {

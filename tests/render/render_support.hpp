@@ -1,10 +1,8 @@
 // Shared by the render tests (test_render.cpp, test_video.cpp): the paper's
-// drive, a random mixture, temporary paths.
+// drive, a random mixture (temporary paths: temp_path, tests/helpers.hpp).
 #pragma once
 
 #include "tests/helpers.hpp"
-
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -36,11 +34,6 @@ inline DiscState random_mixture(double Lx, double Ly, std::size_t n, unsigned se
     if (free) add_disc(s, sp, D, x, y, nv(g), nv(g));
   }
   return s;
-}
-
-inline std::filesystem::path temp_path(const std::string& name) {
-  return std::filesystem::temp_directory_path() /
-         ("trayseg_render_" + std::to_string(::getpid()) + "_" + name);
 }
 
 }  // namespace trayseg::test

@@ -1,15 +1,14 @@
 // Shared by the LAMMPS tests (test_lammps_peer.cpp, test_export_lammps.cpp):
-// quoting, shell commands, files, `trayseg` with its stderr kept.
+// quoting, files, `trayseg` with its stderr kept (kStripes, shell, read_text:
+// tests/helpers.hpp).
 #pragma once
 
 #include "app/studies/lammps_peer.hpp"
+#include "tests/helpers.hpp"
 
-#include <sys/wait.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -17,25 +16,10 @@ namespace trayseg::test {
 
 namespace lammps_fs = std::filesystem;
 
-inline const std::string kStripes = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
-
 inline std::string quote(const std::string& s) {
   std::string q = "'";
   for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return q + "'";
-}
-
-// Exit code of a shell command.
-inline int shell(const std::string& cmd) {
-  const int rc = std::system(cmd.c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-inline std::string read_text(const lammps_fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
 }
 
 inline void write_text(const lammps_fs::path& p, const std::string& text) {

@@ -263,8 +263,7 @@ TEST(AccuracyStatistical, StoppedRunRecordsTheMessageOfRun) {
   const StatRun r = measure_stat_run({"reference", std::stod(dt), 0, 0}, scene.model(), build_initial_state(scene), o,
                                      guard_limits(scene.init_max_overlap));
   ASSERT_FALSE(r.ok);
-  const fs::path out = fs::temp_directory_path() / ("trayseg_accuracy_stopped_" + std::to_string(::getpid()));
-  fs::remove_all(out);
+  const fs::path out = fresh_dir("accuracy_stopped");
   const std::string log = run_capture(std::string(TRAYSEG_BINARY) + " run " + scen + " --set run.dt=" + dt +
                                       " --set run.duration=0.2 --threads 1 --no-video --no-progress --out " +
                                       out.string() + " 2>&1; echo rc=$?");
@@ -293,8 +292,7 @@ TEST(AccuracySegregation, ParsesSettings) {
 // observable, a recommendation line per backend.
 TEST(AccuracyCommand, SmokeOnTinyLadder) {
   namespace fs = std::filesystem;
-  const fs::path out = fs::temp_directory_path() / ("trayseg_accuracy_smoke_" + std::to_string(::getpid()));
-  fs::remove_all(out);
+  const fs::path out = fresh_dir("accuracy_smoke");
   const std::string cmd = std::string(TRAYSEG_BINARY) + " accuracy --scenario " + TRAYSEG_SOURCE_DIR +
                           "/scenarios/stripes.toml --out " + out.string() +
                           " --reference-dt 2.5e-5 5e-5 --box2d-dt 1e-3 --box2d-iterations 8 --box2d-substeps 1"
@@ -331,8 +329,7 @@ TEST(AccuracyCommand, SmokeOnTinyLadder) {
 // errors are the differences of the seed means against the first setting.
 TEST(AccuracyCommand, SegregationStageMatchesARunAndItsAnalysis) {
   namespace fs = std::filesystem;
-  const fs::path out = fs::temp_directory_path() / ("trayseg_accuracy_seg_" + std::to_string(::getpid()));
-  fs::remove_all(out);
+  const fs::path out = fresh_dir("accuracy_seg");
   const std::string scenario = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
   const std::string log = run_capture(
       std::string(TRAYSEG_BINARY) + " accuracy --scenario " + scenario + " --out " + (out / "acc").string() +
@@ -408,24 +405,25 @@ TEST(AccuracyCommand, SegregationStageMatchesARunAndItsAnalysis) {
 }
 
 TEST(AccuracyCommand, RefusesSegregationSettingsItDoesNotSweep) {
+  const std::filesystem::path never = fresh_dir("accuracy_never");
   for (const char* spec : {"box2d:1e-3:2:1", "reference:6e-6", "lammps:6e-6", "reference:abc"}) {
-    const std::string log = run_capture(std::string(TRAYSEG_BINARY) + " accuracy --scenario " + TRAYSEG_SOURCE_DIR +
-                                        "/scenarios/stripes.toml --out /tmp/trayseg_accuracy_never"
+    const std::string log = run_capture(std::string(TRAYSEG_BINARY) + " accuracy --scenario " + kStripes + " --out " +
+                                        never.string() +
                                         " --reference-dt 2.5e-5 --box2d-dt 1e-3 --box2d-iterations 8 --segregation " +
                                         spec + " --no-progress 2>&1; echo rc=$?");
     EXPECT_NE(log.find(std::string("--segregation ") + spec + ":"), std::string::npos) << log;
     EXPECT_NE(log.find("rc=2"), std::string::npos) << log;
-    EXPECT_FALSE(std::filesystem::exists("/tmp/trayseg_accuracy_never"));
+    EXPECT_FALSE(std::filesystem::exists(never));
   }
 }
 
 TEST(AccuracyCommand, RefusesDtAboveTheStabilityLimit) {
-  const std::string log = run_capture(std::string(TRAYSEG_BINARY) + " accuracy --scenario " + TRAYSEG_SOURCE_DIR +
-                                      "/scenarios/stripes.toml --out /tmp/trayseg_accuracy_never --reference-dt 1e-3"
-                                      " --no-progress 2>&1; echo rc=$?");
+  const std::filesystem::path never = fresh_dir("accuracy_never");
+  const std::string log = run_capture(std::string(TRAYSEG_BINARY) + " accuracy --scenario " + kStripes + " --out " +
+                                      never.string() + " --reference-dt 1e-3 --no-progress 2>&1; echo rc=$?");
   EXPECT_NE(log.find("--reference-dt 0.001"), std::string::npos) << log;
   EXPECT_NE(log.find("rc=2"), std::string::npos) << log;
-  EXPECT_FALSE(std::filesystem::exists("/tmp/trayseg_accuracy_never"));
+  EXPECT_FALSE(std::filesystem::exists(never));
 }
 
 }  // namespace

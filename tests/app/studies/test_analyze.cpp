@@ -13,46 +13,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 #include <vector>
 
 namespace trayseg::test {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A path in the temporary folder, unique to this process (test runs of
-// other build folders may share the machine).
-fs::path temp_path(const std::string& name) {
-  return fs::temp_directory_path() / (std::to_string(::getpid()) + "_" + name);
-}
-
-int analyze_cli(const std::string& args) {
-  const int rc = std::system((std::string(TRAYSEG_BINARY) + " " + args + " 2>/dev/null").c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
-// analysis.csv as header + rows of cells.
-std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
-  std::ifstream in(p);
-  std::vector<std::vector<std::string>> rows;
-  std::string line;
-  while (std::getline(in, line)) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    std::string c;
-    while (std::getline(ss, c, ',')) cells.push_back(c);
-    if (!line.empty() && line.back() == ',') cells.push_back("");
-    rows.push_back(cells);
-  }
-  return rows;
-}
 
 std::size_t column(const std::string& name) {
   const auto it = std::find(kAnalysisColumns.begin(), kAnalysisColumns.end(), name);
@@ -61,18 +30,15 @@ std::size_t column(const std::string& name) {
 }
 
 TEST(AnalyzeCli, RunFolderAndDumpFileGiveEveryColumn) {
-  const fs::path run = temp_path("trayseg_analyze_run");
-  fs::remove_all(run);
+  const fs::path run = fresh_dir("analyze_run");
   // 0.25 s of the stripes scene, a frame every drive period (1/12 s).
-  ASSERT_EQ(analyze_cli("run " + std::string(TRAYSEG_SOURCE_DIR) +
-                        "/scenarios/stripes.toml --set run.duration=0.25 --set run.dt=4e-5 "
-                        "--set run.dump_interval=0.0833333333333 --no-video --no-progress --out " +
-                        run.string()),
+  ASSERT_EQ(run_trayseg("run " + kStripes + " --set run.duration=0.25 --set run.dt=4e-5 "
+                        "--set run.dump_interval=0.0833333333333 --no-video --no-progress --out " + run.string()),
             0);
   const std::size_t frames = read_dump((run / "dump.lammpstrj").string()).size();
   ASSERT_GE(frames, 4u);
-  ASSERT_EQ(analyze_cli("analyze " + run.string()), 0);
-  const auto rows = read_csv(run / "analysis.csv");
+  ASSERT_EQ(run_trayseg("analyze " + run.string()), 0);
+  const auto rows = read_csv_cells(run / "analysis.csv");
   ASSERT_EQ(rows.size(), frames + 1);
   ASSERT_EQ(rows[0], kAnalysisColumns);
   for (std::size_t k = 1; k < rows.size(); ++k) ASSERT_EQ(rows[k].size(), kAnalysisColumns.size()) << "row " << k;
@@ -106,9 +72,9 @@ TEST(AnalyzeCli, RunFolderAndDumpFileGiveEveryColumn) {
   EXPECT_EQ(j["g_r"]["average_frames"].get<std::size_t>(), frames - frames / 2);
   EXPECT_EQ(j["g_r"]["classification"]["phase"], "liquid");
   EXPECT_EQ(j["final"]["n_big"].get<double>(), 306.0);
-  EXPECT_EQ(read_csv(run / "g_r.csv").size(), 81u);
+  EXPECT_EQ(read_csv_cells(run / "g_r.csv").size(), 81u);
   {  // one spectrum row per frame: t and |h_m| for m = 1..n_bins / 4 (40 bins of 1 cm: 10 modes)
-    const auto spec = read_csv(run / "interface_spectrum.csv");
+    const auto spec = read_csv_cells(run / "interface_spectrum.csv");
     ASSERT_EQ(spec.size(), frames + 1);
     ASSERT_EQ(spec[0].size(), 11u);
     EXPECT_EQ(spec[0][0], "t");
@@ -122,10 +88,9 @@ TEST(AnalyzeCli, RunFolderAndDumpFileGiveEveryColumn) {
 
   // The dump file alone: no scenario, so no masses (kT empty) and no drive
   // (every frame in the MSD); --out FILE.csv puts the others beside it.
-  const fs::path other = temp_path("trayseg_analyze_other");
-  fs::remove_all(other);
-  ASSERT_EQ(analyze_cli("analyze " + (run / "dump.lammpstrj").string() + " --out " + (other / "a.csv").string()), 0);
-  const auto r2 = read_csv(other / "a.csv");
+  const fs::path other = fresh_dir("analyze_other");
+  ASSERT_EQ(run_trayseg("analyze " + (run / "dump.lammpstrj").string() + " --out " + (other / "a.csv").string()), 0);
+  const auto r2 = read_csv_cells(other / "a.csv");
   ASSERT_EQ(r2.size(), frames + 1);
   EXPECT_EQ(r2.back()[column("kT_big")], "");
   EXPECT_EQ(r2.back()[column("order")], rows.back()[column("order")]);
@@ -137,18 +102,17 @@ TEST(AnalyzeCli, RunFolderAndDumpFileGiveEveryColumn) {
 }
 
 TEST(AnalyzeCli, BadInputExitsTwoAndWritesNothing) {
-  const fs::path dir = temp_path("trayseg_analyze_bad");
-  fs::remove_all(dir);
+  const fs::path dir = fresh_dir("analyze_bad");
   fs::create_directories(dir / "empty");
   {
     std::ofstream(dir / "bad.lammpstrj") << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n2\nnonsense\n";
   }
   const fs::path out = dir / "out";
-  EXPECT_EQ(analyze_cli("analyze " + (dir / "missing").string() + " --out " + out.string()), 2);
-  EXPECT_EQ(analyze_cli("analyze " + (dir / "empty").string() + " --out " + out.string()), 2);
-  EXPECT_EQ(analyze_cli("analyze " + (dir / "bad.lammpstrj").string() + " --out " + out.string()), 2);
-  EXPECT_EQ(analyze_cli("analyze " + (dir / "bad.lammpstrj").string() + " --gr-bin -1 --out " + out.string()), 2);
-  EXPECT_EQ(analyze_cli("analyze"), 2);
+  EXPECT_EQ(run_trayseg("analyze " + (dir / "missing").string() + " --out " + out.string()), 2);
+  EXPECT_EQ(run_trayseg("analyze " + (dir / "empty").string() + " --out " + out.string()), 2);
+  EXPECT_EQ(run_trayseg("analyze " + (dir / "bad.lammpstrj").string() + " --out " + out.string()), 2);
+  EXPECT_EQ(run_trayseg("analyze " + (dir / "bad.lammpstrj").string() + " --gr-bin -1 --out " + out.string()), 2);
+  EXPECT_EQ(run_trayseg("analyze"), 2);
   EXPECT_FALSE(fs::exists(out));
   EXPECT_TRUE(fs::is_empty(dir / "empty"));
   // The library call names the file at fault.
@@ -166,15 +130,13 @@ TEST(AnalyzeCli, BadInputExitsTwoAndWritesNothing) {
 // A scenario file given instead of a run folder: exit 2, nothing written, and
 // the message (its subject) says to run it first, with the command.
 TEST(AnalyzeCli, ScenarioFileIsRefusedWithTheRunCommand) {
-  const fs::path out = temp_path("trayseg_analyze_scenario_out");
-  fs::remove_all(out);
-  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
-  EXPECT_EQ(analyze_cli("analyze " + scen + " --out " + out.string()), 2);
+  const fs::path out = fresh_dir("analyze_scenario_out");
+  EXPECT_EQ(run_trayseg("analyze " + kStripes + " --out " + out.string()), 2);
   EXPECT_FALSE(fs::exists(out));
   // Also without the .toml name: the text reads as TOML.
-  const fs::path copy = temp_path("trayseg_analyze_scenario.cfg");
-  fs::copy_file(scen, copy, fs::copy_options::overwrite_existing);
-  for (const std::string& input : {scen, copy.string()}) {
+  const fs::path copy = temp_path("analyze_scenario.cfg");
+  fs::copy_file(kStripes, copy, fs::copy_options::overwrite_existing);
+  for (const std::string& input : {kStripes, copy.string()}) {
     AnalyzeOptions o;
     o.input = input;
     o.out = out.string();
@@ -194,9 +156,7 @@ TEST(AnalyzeCli, ScenarioFileIsRefusedWithTheRunCommand) {
 TEST(AnalyzeCli, HandMadeStripesDumpGivesThreeStripes) {
   // A dump of the three-stripe state (two frames, 1 s apart), without a
   // scenario: m* = 3, wavelength 13.33 cm, perpendicular, order ~0.94.
-  const fs::path dir = temp_path("trayseg_analyze_stripes");
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = empty_dir("analyze_stripes");
   const DiscState d = stripes(3, 6, 0.95);
   {
     std::ofstream f(dir / "dump.lammpstrj");
@@ -207,7 +167,7 @@ TEST(AnalyzeCli, HandMadeStripesDumpGivesThreeStripes) {
   o.input = dir.string();
   const AnalyzeResult r = analyze(o);
   EXPECT_EQ(r.frames, 2u);
-  const auto rows = read_csv(r.csv);
+  const auto rows = read_csv_cells(r.csv);
   ASSERT_EQ(rows.size(), 3u);
   const auto& last = rows[2];
   EXPECT_EQ(last[column("m_star")], "3");

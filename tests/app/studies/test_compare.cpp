@@ -39,24 +39,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kStripes = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
 // The stripes scenario on a 10 x 10 cm tray (38 big + 86 small discs), 0.5 s,
 // a sample every 0.05 s and a video frame every 0.04 s.
 const std::vector<std::string> kSmall = {"tray.Lx=10", "tray.Ly=10", "run.duration=0.5",
                                          "run.series_interval=0.05", "video.speedup=1",
                                          "video.whole_periods=false"};  // a frame every 0.04 s
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("trayseg_test_" + name + "_" + std::to_string(getpid()));
-  fs::remove_all(p);
-  return p;
-}
-
-
-int run_binary(const std::string& args) {
-  const int rc = std::system((std::string(TRAYSEG_BINARY) + " " + args + " 2>/dev/null").c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
 
 std::vector<std::string> split(const std::string& line) {
   std::vector<std::string> f;
@@ -494,10 +481,10 @@ TEST(Compare, BadInputMakesNoFolder) {
   EXPECT_FALSE(fs::exists(out));
   // The command line: the same refusals, exit 2.
   const std::string dir = " --out '" + out.string() + "'";
-  EXPECT_EQ(run_binary("compare '" + kStripes + "' --set tray.Ly=0" + dir), 2);
-  EXPECT_EQ(run_binary("compare '" + kStripes + "' --threshold -1" + dir), 2);
-  EXPECT_EQ(run_binary("compare '" + kStripes + "' --set run.dt=1e-4" + dir), 2);
-  EXPECT_EQ(run_binary("compare" + dir), 2);
+  EXPECT_EQ(run_trayseg("compare '" + kStripes + "' --set tray.Ly=0" + dir), 2);
+  EXPECT_EQ(run_trayseg("compare '" + kStripes + "' --threshold -1" + dir), 2);
+  EXPECT_EQ(run_trayseg("compare '" + kStripes + "' --set run.dt=1e-4" + dir), 2);
+  EXPECT_EQ(run_trayseg("compare" + dir), 2);
   EXPECT_FALSE(fs::exists(out));
   // An init.file that the run's guard refuses (a speed of 1e300 cm/s) is
   // refused here too, before either backend is built (Box2D asserted on it).

@@ -3,21 +3,16 @@
 // command as it ends `trayseg run`.
 #include "app/studies/depletion.hpp"
 #include "app/io/scenario.hpp"
+#include "tests/helpers.hpp"
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -26,42 +21,15 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Exit code of the binary with `args`; stderr into `err` if given.
-int run_binary(const std::string& args, const fs::path& err = {}) {
-  const std::string to = err.empty() ? std::string("/dev/null") : err.string();
-  const int rc = std::system((std::string(TRAYSEG_BINARY) + " " + args + " >/dev/null 2>" + to).c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+using test::fresh_dir;
+using test::kDiscardOutput;
+using test::lines_of;
+using test::read_csv_cells;
+using test::run_trayseg;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("trayseg_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
+const std::string kDepletion = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/depletion.toml";
 
-std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
-  std::ifstream f(p);
-  std::vector<std::vector<std::string>> rows;
-  for (std::string line; std::getline(f, line);) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    rows.push_back(cells);
-  }
-  return rows;
-}
-
-std::vector<std::string> lines_of(const fs::path& p) {
-  std::ifstream f(p);
-  std::vector<std::string> out;
-  for (std::string l; std::getline(f, l);) out.push_back(l);
-  return out;
-}
-
-nlohmann::json read_json(const fs::path& p) {
-  std::ifstream f(p);
-  return nlohmann::json::parse(f);
-}
+nlohmann::json read_json(const fs::path& p) { return nlohmann::json::parse(test::read_text(p)); }
 
 TEST(Depletion, GapListsAreParsedOrRefused) {
   const std::vector<double> g = parse_gaps("0:0.05:0.2");
@@ -76,11 +44,10 @@ TEST(Depletion, GapListsAreParsedOrRefused) {
 // force at contact), and the potential is zero at the largest gap.
 TEST(Depletion, TouchingPairIsAttracted) {
   const fs::path out = fresh_dir("depletion");
-  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/depletion.toml";
-  ASSERT_EQ(run_binary("depletion " + scen + " --gaps 0,1.5 --equilibrate 0.5 --set run.duration=4 --threads 2 "
-                       "--no-progress --out " + out.string()),
+  ASSERT_EQ(run_trayseg("depletion " + kDepletion + " --gaps 0,1.5 --equilibrate 0.5 --set run.duration=4 --threads 2 "
+                        "--no-progress --out " + out.string(), kDiscardOutput),
             0);
-  const auto rows = read_csv(out / "depletion.csv");
+  const auto rows = read_csv_cells(out / "depletion.csv");
   ASSERT_EQ(rows.size(), 3u);
   ASSERT_EQ(rows[0][0], "gap_cm");
   const double F0 = std::stod(rows[1][1]), err0 = std::stod(rows[1][2]);
@@ -91,8 +58,10 @@ TEST(Depletion, TouchingPairIsAttracted) {
   EXPECT_TRUE(fs::exists(out / "depletion.json"));
   EXPECT_TRUE(fs::exists(out / "depletion.png"));
   // The same command on the same folder is refused (it is not empty).
-  EXPECT_EQ(run_binary("depletion " + scen + " --gaps 0,1.5 --out " + out.string()), 2);
-  EXPECT_EQ(run_binary("depletion " + scen + " --gaps 0,-1 --out " + fresh_dir("dep_bad").string()), 2);
+  EXPECT_EQ(run_trayseg("depletion " + kDepletion + " --gaps 0,1.5 --out " + out.string(), kDiscardOutput), 2);
+  EXPECT_EQ(
+      run_trayseg("depletion " + kDepletion + " --gaps 0,-1 --out " + fresh_dir("dep_bad").string(), kDiscardOutput),
+      2);
   fs::remove_all(out);
 }
 
@@ -105,14 +74,14 @@ TEST(Depletion, TouchingPairIsAttracted) {
 // on stderr, status "failed" with the same failure details.
 TEST(Depletion, BlowUpEndsTheCommandAsRunDoes) {
   const fs::path dep = fresh_dir("depletion_blowup"), run = fresh_dir("depletion_blowup_run");
-  const fs::path dep_err = fs::temp_directory_path() / ("trayseg_test_dep_err_" + std::to_string(::getpid()));
-  const fs::path run_err = fs::temp_directory_path() / ("trayseg_test_run_err_" + std::to_string(::getpid()));
-  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/depletion.toml";
+  const fs::path dep_err = test::temp_path("dep_err"), run_err = test::temp_path("run_err");
   const std::string sets = " --set tray.amplitude=2e5 --set run.duration=0.1 --set run.series_interval=1 --no-progress";
-  ASSERT_EQ(run_binary("depletion " + scen + " --gaps 0,1 --equilibrate 0.05 --threads 2" + sets + " --out " +
-                           dep.string(), dep_err),
+  ASSERT_EQ(run_trayseg("depletion " + kDepletion + " --gaps 0,1 --equilibrate 0.05 --threads 2" + sets + " --out " +
+                            dep.string(), ">/dev/null 2>" + dep_err.string()),
             1);
-  ASSERT_EQ(run_binary("run " + scen + sets + " --no-video --out " + run.string(), run_err), 1);
+  ASSERT_EQ(
+      run_trayseg("run " + kDepletion + sets + " --no-video --out " + run.string(), ">/dev/null 2>" + run_err.string()),
+      1);
   const nlohmann::json d = read_json(dep / "depletion.json"), r = read_json(run / "summary.json");
   EXPECT_EQ(d["status"], "failed");
   EXPECT_EQ(r["status"], "failed");

@@ -27,9 +27,7 @@ namespace fs = std::filesystem;
 // Refusals: exit 2, the key in the message, no folder. No LAMMPS needed.
 
 TEST(LammpsExport, RefusesWhatLammpsCannotRunFaithfully) {
-  const fs::path dir = fs::temp_directory_path() / ("trayseg_lammps_refuse_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = empty_dir("lammps_refuse");
   struct Case {
     std::vector<std::string> sets;
     std::string key;

@@ -57,9 +57,7 @@ class Lammps : public ::testing::Test {
     std::string name = std::string(info->test_suite_name()) + "_" + info->name();
     for (char& c : name)
       if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-    dir_ = fs::temp_directory_path() / ("trayseg_lammps_" + name + "_" + std::to_string(getpid()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = empty_dir("lammps_" + name);
     lmp_ = lammps_binary();
     ASSERT_FALSE(lmp_.empty())
         << "LAMMPS is not installed: no `lmp` on PATH (and TRAYSEG_LMP is not set). "

@@ -5,15 +5,12 @@
 // glassy cases (tens of seconds each) are left to the report; the glass
 // state itself is tested in test_packing.cpp.
 #include "app/studies/stability.hpp"
+#include "tests/helpers.hpp"
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -85,17 +82,13 @@ TEST(Stability, StoppedCaseRecordsTheMessageOfRun) {
   ASSERT_EQ(row.status, "stopped") << row.message;
   ASSERT_EQ(row.setting.rfind("dt=", 0), 0u) << row.setting;
   // The case's scenario (stability.cpp: the stripes point), as a file.
-  const fs::path dir = fs::temp_directory_path() / ("trayseg_test_stability_run_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = test::empty_dir("stability_run");
   std::ofstream(dir / "case.toml") << "[species.big]\narea_fraction = 0.30\n[species.small]\narea_fraction = 0.34\n";
-  const std::string cmd = std::string(TRAYSEG_BINARY) + " run " + (dir / "case.toml").string() + " --set run.dt=" +
-                          row.setting.substr(3) + " --set run.duration=0.4 --set run.series_interval=0.001" +
-                          " --threads 1 --no-video --no-progress --out " + (dir / "run").string() +
-                          " >/dev/null 2>&1";
-  const int rc = std::system(cmd.c_str());
-  ASSERT_TRUE(WIFEXITED(rc));
-  EXPECT_EQ(WEXITSTATUS(rc), 1);
+  EXPECT_EQ(test::run_trayseg("run " + (dir / "case.toml").string() + " --set run.dt=" + row.setting.substr(3) +
+                                  " --set run.duration=0.4 --set run.series_interval=0.001" +
+                                  " --threads 1 --no-video --no-progress --out " + (dir / "run").string(),
+                              test::kDiscardOutput),
+            1);
   std::ifstream f(dir / "run" / "summary.json");
   const nlohmann::json j = nlohmann::json::parse(f);
   EXPECT_EQ(j["status"], "failed");

@@ -1,16 +1,12 @@
 // `trayseg sweep` (Fig. 1's phase diagram), on small inputs, through the
 // binary: points, refusals, resuming, seed ensembles, the stroboscopic MSD.
-#include <gtest/gtest.h>
+#include "tests/helpers.hpp"
 
-#include <sys/wait.h>
-#include <unistd.h>
+#include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -19,30 +15,12 @@ namespace {
 
 namespace fs = std::filesystem;
 
-int run_binary(const std::string& args) {
-  const int rc = std::system((std::string(TRAYSEG_BINARY) + " " + args + " >/dev/null 2>&1").c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+using test::fresh_dir;
+using test::kStripes;
+using test::read_csv_cells;
 
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("trayseg_test_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(d);
-  return d;
-}
-
-// Rows of cells; a line ending in ',' has an empty last cell.
-std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
-  std::ifstream f(p);
-  std::vector<std::vector<std::string>> rows;
-  for (std::string line; std::getline(f, line);) {
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    if (!line.empty() && line.back() == ',') cells.push_back("");
-    rows.push_back(cells);
-  }
-  return rows;
-}
+// Exit code of `trayseg ARGS`, its output discarded.
+int run_binary(const std::string& args) { return test::run_trayseg(args, test::kDiscardOutput); }
 
 // The cell of `row` in the column named `name` (header row 0).
 std::string cell(const std::vector<std::vector<std::string>>& rows, std::size_t row, const std::string& name) {
@@ -57,11 +35,10 @@ std::string cell(const std::vector<std::vector<std::string>>& rows, std::size_t 
 // rerunning a completed point, and refuses a folder of another sweep.
 TEST(Sweep, RunsPointsResumesAndRefusesAnotherSweep) {
   const fs::path out = fresh_dir("sweep");
-  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
-  const std::string common = "sweep " + scen + " --set run.duration=0.5 --set run.dt=4e-5 --window 0.5 "
+  const std::string common = "sweep " + kStripes + " --set run.duration=0.5 --set run.dt=4e-5 --window 0.5 "
                              "--jobs 2 --no-progress --out " + out.string();
   ASSERT_EQ(run_binary(common + " --grid species.small.area_fraction=0.1,0.9 --grid species.big.area_fraction=0.1"), 0);
-  const auto rows = read_csv(out / "phase_diagram.csv");
+  const auto rows = read_csv_cells(out / "phase_diagram.csv");
   ASSERT_EQ(rows.size(), 3u);
   EXPECT_EQ(cell(rows, 1, "status"), "completed");
   EXPECT_EQ(cell(rows, 2, "status"), "refused");
@@ -84,11 +61,10 @@ TEST(Sweep, RunsPointsResumesAndRefusesAnotherSweep) {
 // standard error there are those of the points in phase_diagram.csv.
 TEST(Sweep, PoolsSeedsIntoAnEnsemblePerSetting) {
   const fs::path out = fresh_dir("sweep_ensemble");
-  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
-  ASSERT_EQ(run_binary("sweep " + scen + " --set run.duration=0.3 --set run.dt=4e-5 --window 0.3 --jobs 2"
+  ASSERT_EQ(run_binary("sweep " + kStripes + " --set run.duration=0.3 --set run.dt=4e-5 --window 0.3 --jobs 2"
                        " --no-progress --grid run.seed=1,2,3 --grid tray.frequency=12,16 --out " + out.string()), 0);
-  const auto points = read_csv(out / "phase_diagram.csv");
-  const auto ens = read_csv(out / "ensemble.csv");
+  const auto points = read_csv_cells(out / "phase_diagram.csv");
+  const auto ens = read_csv_cells(out / "ensemble.csv");
   ASSERT_EQ(points.size(), 7u);
   ASSERT_EQ(ens.size(), 3u);
   ASSERT_EQ(ens[0][0], "tray.frequency");
@@ -117,10 +93,9 @@ TEST(Sweep, PoolsSeedsIntoAnEnsemblePerSetting) {
 // that sweep had left it NaN at 3e-5 (a single frame, t = 0).
 TEST(Sweep, StroboscopicMsdAtATimeStepThatDoesNotDivideTheInterval) {
   const fs::path out = fresh_dir("sweep_strobe");
-  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
-  ASSERT_EQ(run_binary("sweep " + scen + " --set run.duration=0.5 --set run.dump_interval=0.25 --window 0.5"
+  ASSERT_EQ(run_binary("sweep " + kStripes + " --set run.duration=0.5 --set run.dump_interval=0.25 --window 0.5"
                        " --jobs 2 --no-progress --grid run.dt=4e-5,3e-5 --out " + out.string()), 0);
-  const auto rows = read_csv(out / "phase_diagram.csv");
+  const auto rows = read_csv_cells(out / "phase_diagram.csv");
   ASSERT_EQ(rows.size(), 3u);
   for (std::size_t row = 1; row <= 2; ++row) {
     EXPECT_EQ(cell(rows, row, "status"), "completed");
