@@ -4,11 +4,11 @@
 #include "app/cli/version.hpp"
 #include "app/io/checkpoint.hpp"
 #include "app/io/summary.hpp"
+#include "tests/helpers.hpp"
 
 #include <gtest/gtest.h>
 
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <array>
 #include <cstdio>
@@ -19,7 +19,6 @@
 #include <new>
 #include <stdexcept>
 #include <utility>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -35,16 +34,9 @@ struct Output {
   std::string err;  // stderr
 };
 
-std::string read_file(const fs::path& p) {
-  std::ifstream f(p);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 // Runs the binary with `args` in `cwd`, capturing stdout and stderr.
 Output run_binary(const std::string& args, const fs::path& cwd = fs::temp_directory_path()) {
-  const fs::path err = fs::temp_directory_path() / ("trayseg_test_cli_err_" + std::to_string(::getpid()));
+  const fs::path err = test::temp_path("cli_err");
   const std::string cmd =
       "cd '" + cwd.string() + "' && " + std::string(TRAYSEG_BINARY) + " " + args + " 2>'" + err.string() + "'";
   Output o;
@@ -54,7 +46,7 @@ Output run_binary(const std::string& args, const fs::path& cwd = fs::temp_direct
   for (std::size_t n; (n = std::fread(buf.data(), 1, buf.size(), p)) > 0;) o.out.append(buf.data(), n);
   const int rc = pclose(p);
   o.code = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  o.err = read_file(err);
+  o.err = test::read_text(err);
   fs::remove(err);
   return o;
 }
@@ -108,11 +100,11 @@ TEST(Cli, VersionNamesTheProgramAndItsLibraries) {
 // "not given", the default folder): exit 2, nothing written, the message
 // names --out.
 TEST(Cli, EmptyOutIsRefusedEverywhere) {
-  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
+  const std::string& scen = test::kStripes;
   const std::vector<std::string> commands = {
       "run " + scen,       "compare " + scen, "export-lammps " + scen, "depletion " + scen,
       "sweep " + scen + " --grid run.seed=1,2", "analyze " + scen, "accuracy", "stability"};
-  const fs::path cwd = fs::temp_directory_path() / ("trayseg_test_cli_out_" + std::to_string(::getpid()));
+  const fs::path cwd = test::temp_path("cli_out");
   for (const auto& c : commands) {
     fs::remove_all(cwd);
     fs::create_directories(cwd);
@@ -142,10 +134,10 @@ TEST(Cli, EscapedExceptionsExitOne) {
   EXPECT_EQ(ends([] { return 2; }).first, 2);
   // Through the binary: sweep's output folder below a regular file (its
   // create_directories throws; the binary aborted with 134 before).
-  const fs::path file = fs::temp_directory_path() / ("trayseg_test_cli_file_" + std::to_string(::getpid()));
+  const fs::path file = test::temp_path("cli_file");
   std::ofstream(file) << "x";
-  const Output o = run_binary("sweep " + std::string(TRAYSEG_SOURCE_DIR) +
-                              "/scenarios/stripes.toml --grid run.seed=1 --no-progress --out " + (file / "sub").string());
+  const Output o =
+      run_binary("sweep " + test::kStripes + " --grid run.seed=1 --no-progress --out " + (file / "sub").string());
   EXPECT_EQ(o.code, 1) << o.err;
   EXPECT_EQ(o.err.rfind("error: ", 0), 0u) << o.err;
   fs::remove(file);

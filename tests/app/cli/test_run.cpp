@@ -3,51 +3,37 @@
 // as the user gave it, and --force rewrites it without stale outputs.
 #include "app/io/output_folder.hpp"
 #include "app/io/scenario.hpp"
+#include "tests/helpers.hpp"
 
 #include <gtest/gtest.h>
 
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <string>
-#include <sys/wait.h>
 
 namespace trayseg {
 namespace {
 
-const std::string kBase = R"(
-[run]
-duration = 1.0
-[species.big]
-area_fraction = 0.30
-[species.small]
-area_fraction = 0.34
-)";
-
-// The command line: exit code 2, message on stderr, and no output folder.
-int run_cli(const std::string& args) {
-  const int rc = std::system((std::string(TRAYSEG_BINARY) + " " + args + " 2>/dev/null").c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
+using test::empty_dir;
+using test::fresh_dir;
+using test::kBaseScenario;
+using test::kStripes;
+using test::run_trayseg;
 
 TEST(ScenarioCli, BadInputExitsTwoAndWritesNothing) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "trayseg_cli_test";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = empty_dir("cli_test");
   {
-    std::ofstream(dir / "bad.toml") << kBase << "[noise]\nGama = 0.2\n";
+    std::ofstream(dir / "bad.toml") << kBaseScenario << "[noise]\nGama = 0.2\n";
   }
   const fs::path out = dir / "out";
-  EXPECT_EQ(run_cli("run " + (dir / "bad.toml").string() + " --out " + out.string()), 2);
+  EXPECT_EQ(run_trayseg("run " + (dir / "bad.toml").string() + " --out " + out.string()), 2);
   EXPECT_FALSE(fs::exists(out));
-  EXPECT_EQ(run_cli("run " + (dir / "missing.toml").string() + " --out " + out.string()), 2);
+  EXPECT_EQ(run_trayseg("run " + (dir / "missing.toml").string() + " --out " + out.string()), 2);
   EXPECT_FALSE(fs::exists(out));
-  EXPECT_EQ(run_cli("run " + std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml --set run.dt=1 --out " +
-                    out.string()),
-            2);
+  EXPECT_EQ(run_trayseg("run " + kStripes + " --set run.dt=1 --out " + out.string()), 2);
   EXPECT_FALSE(fs::exists(out));
-  EXPECT_EQ(run_cli("run --no-such-flag"), 2);
+  EXPECT_EQ(run_trayseg("run --no-such-flag"), 2);
   fs::remove_all(dir);
 }
 
@@ -55,16 +41,14 @@ TEST(ScenarioCli, BadInputExitsTwoAndWritesNothing) {
 // leaves no folder behind; one that can be made is made by the run only.
 TEST(ScenarioCli, OutputFolderThatCannotBeMadeIsRefused) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "trayseg_cli_out";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = empty_dir("cli_out");
   std::ofstream(dir / "afile") << "x";
-  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml --set run.duration=0.01 --no-progress";
-  EXPECT_EQ(run_cli("run " + scen + " --out " + (dir / "afile" / "sub").string()), 2);
-  EXPECT_EQ(run_cli("stability --only nosuchcase --out " + (dir / "st").string()), 2);
+  const std::string scen = kStripes + " --set run.duration=0.01 --no-progress";
+  EXPECT_EQ(run_trayseg("run " + scen + " --out " + (dir / "afile" / "sub").string()), 2);
+  EXPECT_EQ(run_trayseg("stability --only nosuchcase --out " + (dir / "st").string()), 2);
   EXPECT_FALSE(fs::exists(dir / "st"));
   // A folder two levels down that can be made: the run makes it.
-  EXPECT_EQ(run_cli("run " + scen + " --no-video --out " + (dir / "a" / "b").string()), 0);
+  EXPECT_EQ(run_trayseg("run " + scen + " --no-video --out " + (dir / "a" / "b").string()), 0);
   EXPECT_TRUE(fs::is_regular_file(dir / "a" / "b" / "summary.json"));
   fs::remove_all(dir);
 }
@@ -73,9 +57,7 @@ TEST(ScenarioCli, OutputFolderThatCannotBeMadeIsRefused) {
 // they gave, or the command's default folder when they gave none.
 TEST(ScenarioCli, RefusedOutputFolderIsNamedAsGiven) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "trayseg_out_named";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = empty_dir("out_named");
   std::ofstream(dir / "x") << "x";
   auto message = [&](const fs::path& out, bool given) {
     try {
@@ -93,7 +75,7 @@ TEST(ScenarioCli, RefusedOutputFolderIsNamedAsGiven) {
   EXPECT_EQ(message(dir / "x", false).rfind("the default output folder ", 0), 0u);
   // load_for_output passes it on.
   try {
-    load_for_output(std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml", {}, dir, false, false);
+    load_for_output(kStripes, {}, dir, false, false);
     FAIL() << "a non-empty folder was accepted";
   } catch (const ScenarioError& e) {
     EXPECT_EQ(std::string(e.what()).rfind("the default output folder ", 0), 0u) << e.what();
@@ -107,42 +89,38 @@ TEST(ScenarioCli, RefusedOutputFolderIsNamedAsGiven) {
 // run's own video nor outside the folder.
 TEST(ScenarioCli, ForceRemovesStaleOutputsAndRenderKeepsTheRunsVideo) {
   namespace fs = std::filesystem;
-  const fs::path out = fs::temp_directory_path() / "trayseg_cli_force";
-  fs::remove_all(out);
-  const std::string scen = std::string(TRAYSEG_SOURCE_DIR) +
-                           "/scenarios/stripes.toml --set run.duration=0.4 --set run.dump_interval=0.2 --no-progress";
-  ASSERT_EQ(run_cli("run " + scen + " --out " + out.string()), 0);
+  const fs::path out = fresh_dir("cli_force");
+  const std::string scen = kStripes + " --set run.duration=0.4 --set run.dump_interval=0.2 --no-progress";
+  ASSERT_EQ(run_trayseg("run " + scen + " --out " + out.string()), 0);
   ASSERT_TRUE(fs::is_regular_file(out / "video.mp4"));
   const auto video_size = fs::file_size(out / "video.mp4");
   for (const std::string& name : {std::string("video.mp4"), std::string("video_part2.mp4"), std::string("../x.mp4"),
                                   std::string("sub/x.mp4"), std::string("x.avi")})
-    EXPECT_EQ(run_cli("render " + out.string() + " --video " + name), 2) << name;
+    EXPECT_EQ(run_trayseg("render " + out.string() + " --video " + name), 2) << name;
   EXPECT_EQ(fs::file_size(out / "video.mp4"), video_size);
   EXPECT_FALSE(fs::exists(out.parent_path() / "x.mp4"));
-  ASSERT_EQ(run_cli("render " + out.string()), 0);
+  ASSERT_EQ(run_trayseg("render " + out.string()), 0);
   EXPECT_TRUE(fs::is_regular_file(out / "render.mp4"));
   EXPECT_TRUE(fs::is_regular_file(out / "last_frame.png"));
   std::ofstream(out / "snapshot_5s.png") << "stale";
   std::ofstream(out / "analysis.csv") << "stale";
   std::ofstream(out / "notes.txt") << "the user's own";
-  ASSERT_EQ(run_cli("run " + scen + " --no-video --force --out " + out.string()), 0);
+  ASSERT_EQ(run_trayseg("run " + scen + " --no-video --force --out " + out.string()), 0);
   for (const char* f : {"video.mp4", "render.mp4", "last_frame.png", "snapshot_5s.png", "analysis.csv"})
     EXPECT_FALSE(fs::exists(out / f)) << f;
   EXPECT_TRUE(fs::is_regular_file(out / "notes.txt"));  // not a run's file: kept
   EXPECT_TRUE(fs::is_regular_file(out / "summary.json"));
   // A render needs the run's dump.
   fs::remove(out / "dump.lammpstrj");
-  EXPECT_EQ(run_cli("render " + out.string()), 2);
+  EXPECT_EQ(run_trayseg("render " + out.string()), 2);
   fs::remove_all(out);
 }
 
 TEST(ScenarioCli, ShortRunWritesEveryOutput) {
   namespace fs = std::filesystem;
-  const fs::path out = fs::temp_directory_path() / "trayseg_cli_run";
-  fs::remove_all(out);
-  ASSERT_EQ(run_cli("run " + std::string(TRAYSEG_SOURCE_DIR) +
-                    "/scenarios/stripes.toml --set run.duration=0.01 --set run.dump_interval=0.005 "
-                    "--set run.series_interval=0.005 --no-progress --out " + out.string()),
+  const fs::path out = fresh_dir("cli_run");
+  ASSERT_EQ(run_trayseg("run " + kStripes + " --set run.duration=0.01 --set run.dump_interval=0.005 "
+                        "--set run.series_interval=0.005 --no-progress --out " + out.string()),
             0);
   for (const char* f : {"scenario.toml", "dump.lammpstrj", "series.csv", "summary.json"})
     EXPECT_TRUE(fs::is_regular_file(out / f)) << f;
@@ -150,7 +128,7 @@ TEST(ScenarioCli, ShortRunWritesEveryOutput) {
   const Scenario again = load_scenario((out / "scenario.toml").string(), {});
   EXPECT_EQ(again.duration, 0.01);
   // A second run into the same folder is refused.
-  EXPECT_EQ(run_cli("run " + std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml --out " + out.string()), 2);
+  EXPECT_EQ(run_trayseg("run " + kStripes + " --out " + out.string()), 2);
   fs::remove_all(out);
 }
 

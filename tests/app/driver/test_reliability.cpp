@@ -17,7 +17,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <sstream>
 #include <thread>
 
 namespace trayseg::test {
@@ -40,15 +39,6 @@ std::vector<std::string> small_run(double duration, const std::string& backend =
     a.insert(a.end(), {"--set", "run.backend=" + backend, "--set", "box2d.dt=1e-3"});
   }
   return a;
-}
-
-std::string stripes() { return std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml"; }
-
-fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("trayseg_reliability_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
 }
 
 // The binary as a child process, stderr to `log`.
@@ -129,14 +119,7 @@ bool wait_for(Child& c, const std::function<bool()>& pred, double timeout_s = 12
   return false;
 }
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-nlohmann::json summary(const fs::path& dir) { return nlohmann::json::parse(read_file(dir / "summary.json")); }
+nlohmann::json summary(const fs::path& dir) { return nlohmann::json::parse(read_text(dir / "summary.json")); }
 
 std::uintmax_t size_of(const fs::path& p) {
   std::error_code ec;
@@ -168,22 +151,22 @@ std::uint64_t checkpoint_step(const fs::path& dir) {
 // series equal the uninterrupted run's byte for byte, and the two video
 // parts hold the uninterrupted run's frames.
 TEST(ReliabilityCli, SigintThenResumeEqualsAnUninterruptedRun) {
-  const fs::path dir = fresh_dir("sigint");
+  const fs::path dir = empty_dir("sigint");
   // Long enough that the run is still going after the wait below on an idle
   // machine (about 3 s of wall time there).
   const auto args = small_run(10.0);
   const auto t0 = Clock::now();
-  ASSERT_EQ(run_binary(with({"run", stripes(), "--out", (dir / "A").string()}, args), dir / "A.log"), 0)
-      << read_file(dir / "A.log");
+  ASSERT_EQ(run_binary(with({"run", kStripes, "--out", (dir / "A").string()}, args), dir / "A.log"), 0)
+      << read_text(dir / "A.log");
   const double whole_wall = std::chrono::duration<double>(Clock::now() - t0).count();
 
-  Child b(with({"run", stripes(), "--out", (dir / "B").string()}, args), dir / "B.log");
+  Child b(with({"run", kStripes, "--out", (dir / "B").string()}, args), dir / "B.log");
   // About 0.5 s, and at least one dump frame after the first.
   const auto t1 = Clock::now();
   // Frames are counted, not seconds: the start (packing) takes longer under
   // the sanitizers.
   auto frames_written = [&] {
-    const std::string d = read_file(dir / "B" / "dump.lammpstrj");
+    const std::string d = read_text(dir / "B" / "dump.lammpstrj");
     std::size_t count = 0;
     for (std::size_t p = d.find("ITEM: TIMESTEP"); p != std::string::npos; p = d.find("ITEM: TIMESTEP", p + 1)) ++count;
     return count;
@@ -193,7 +176,7 @@ TEST(ReliabilityCli, SigintThenResumeEqualsAnUninterruptedRun) {
   })) << "the run ended before the signal; make it longer";
   b.signal(SIGINT);
   const auto t_sig = Clock::now();
-  ASSERT_EQ(b.wait(), 130) << read_file(dir / "B.log");
+  ASSERT_EQ(b.wait(), 130) << read_text(dir / "B.log");
   const double answer = std::chrono::duration<double>(Clock::now() - t_sig).count();
   const nlohmann::json sb = summary(dir / "B");
   EXPECT_EQ(sb["status"], "interrupted");
@@ -210,7 +193,7 @@ TEST(ReliabilityCli, SigintThenResumeEqualsAnUninterruptedRun) {
               answer, static_cast<unsigned long long>(at), whole_wall);
 
   ASSERT_EQ(run_binary({"resume", (dir / "B").string(), "--threads", "1", "--no-progress"}, dir / "R.log"), 0)
-      << read_file(dir / "R.log");
+      << read_text(dir / "R.log");
   const nlohmann::json sr = summary(dir / "B");
   EXPECT_EQ(sr["status"], "completed");
   EXPECT_EQ(sr["interrupted"], false);
@@ -224,10 +207,10 @@ TEST(ReliabilityCli, SigintThenResumeEqualsAnUninterruptedRun) {
   EXPECT_EQ(sr["resumed_from"]["step"], at);
   EXPECT_EQ(sr["steps"], summary(dir / "A")["steps"]);
   EXPECT_FALSE(fs::exists(dir / "B" / kCheckpointFile));  // a completed run has nothing to resume
-  const std::string dump_a = read_file(dir / "A" / "dump.lammpstrj");
+  const std::string dump_a = read_text(dir / "A" / "dump.lammpstrj");
   EXPECT_GT(dump_a.size(), 100000u);
-  EXPECT_TRUE(dump_a == read_file(dir / "B" / "dump.lammpstrj")) << "dump.lammpstrj differs";
-  EXPECT_TRUE(read_file(dir / "A" / "series.csv") == read_file(dir / "B" / "series.csv")) << "series.csv differs";
+  EXPECT_TRUE(dump_a == read_text(dir / "B" / "dump.lammpstrj")) << "dump.lammpstrj differs";
+  EXPECT_TRUE(read_text(dir / "A" / "series.csv") == read_text(dir / "B" / "series.csv")) << "series.csv differs";
   // The two parts are joined into one playable video.mp4 with the
   // uninterrupted run's frames; video_part2.mp4 is gone.
   const long joined = video_frames(dir / "B" / "video.mp4");
@@ -248,17 +231,17 @@ TEST(ReliabilityCli, SigintThenResumeEqualsAnUninterruptedRun) {
 // continues from checkpoint.prev.bin; the outputs, cut back to the
 // checkpoint's lengths, equal the uninterrupted run's.
 TEST(ReliabilityCli, KilledRunResumesFromThePreviousCheckpoint) {
-  const fs::path dir = fresh_dir("kill");
+  const fs::path dir = empty_dir("kill");
   const auto args = small_run(20.0);  // several 0.5 s checkpoints before it ends, also on an idle machine
-  ASSERT_EQ(run_binary(with({"run", stripes(), "--no-video", "--out", (dir / "A").string()}, args), dir / "A.log"), 0)
-      << read_file(dir / "A.log");
+  ASSERT_EQ(run_binary(with({"run", kStripes, "--no-video", "--out", (dir / "A").string()}, args), dir / "A.log"), 0)
+      << read_text(dir / "A.log");
 
   const fs::path B = dir / "B";
-  Child b(with({"run", stripes(), "--out", B.string(), "--set", "checkpoint.interval=0.5"}, args), dir / "B.log");
+  Child b(with({"run", kStripes, "--out", B.string(), "--set", "checkpoint.interval=0.5"}, args), dir / "B.log");
   // Two checkpoints, then dump output beyond the second one (the next
   // checkpoint is 0.5 s of wall time away).
   std::uint64_t first = 0;
-  ASSERT_TRUE(wait_for(b, [&] { return (first = checkpoint_step(B)) > 0; })) << read_file(dir / "B.log");
+  ASSERT_TRUE(wait_for(b, [&] { return (first = checkpoint_step(B)) > 0; })) << read_text(dir / "B.log");
   Checkpoint last;
   ASSERT_TRUE(wait_for(b, [&] {
     try {
@@ -285,23 +268,23 @@ TEST(ReliabilityCli, KilledRunResumesFromThePreviousCheckpoint) {
               static_cast<unsigned long long>(prev.series.bytes));
 
   // An edited scenario.toml is refused.
-  const std::string toml = read_file(B / "scenario.toml");
+  const std::string toml = read_text(B / "scenario.toml");
   std::ofstream(B / "scenario.toml", std::ios::app) << "# edited\n";
   EXPECT_EQ(run_binary({"resume", B.string(), "--threads", "1", "--no-progress"}, dir / "R1.log"), 2);
-  EXPECT_NE(read_file(dir / "R1.log").find("differs from the scenario the checkpoint"), std::string::npos)
-      << read_file(dir / "R1.log");
+  EXPECT_NE(read_text(dir / "R1.log").find("differs from the scenario the checkpoint"), std::string::npos)
+      << read_text(dir / "R1.log");
   std::ofstream(B / "scenario.toml", std::ios::binary | std::ios::trunc) << toml;
 
   // A corrupt checkpoint.bin is refused, the previous one offered.
   {
     // A new file renamed over it: checkpoint.prev.bin may be a hard link to the same inode.
-    std::string bytes = read_file(B / kCheckpointFile);
+    std::string bytes = read_text(B / kCheckpointFile);
     bytes[bytes.size() / 2] ^= 0x40;
     std::ofstream(B / "damaged.bin", std::ios::binary | std::ios::trunc) << bytes;
     fs::rename(B / "damaged.bin", B / kCheckpointFile);
   }
   EXPECT_EQ(run_binary({"resume", B.string(), "--threads", "1", "--no-progress"}, dir / "R2.log"), 2);
-  const std::string r2 = read_file(dir / "R2.log");
+  const std::string r2 = read_text(dir / "R2.log");
   std::printf("measured: refusal: %s", r2.c_str());
   for (const char* w : {"checkpoint.bin: corrupt: the payload checksum does not match", "checkpoint.prev.bin is intact",
                         "--checkpoint"})
@@ -313,11 +296,11 @@ TEST(ReliabilityCli, KilledRunResumesFromThePreviousCheckpoint) {
                         "--no-progress"},
                        dir / "R3.log"),
             0)
-      << read_file(dir / "R3.log");
+      << read_text(dir / "R3.log");
   EXPECT_TRUE(fs::exists(B / "checkpoint.refused.bin"));
   EXPECT_EQ(summary(B)["status"], "completed");
-  EXPECT_TRUE(read_file(dir / "A" / "dump.lammpstrj") == read_file(B / "dump.lammpstrj")) << "dump differs";
-  EXPECT_TRUE(read_file(dir / "A" / "series.csv") == read_file(B / "series.csv")) << "series.csv differs";
+  EXPECT_TRUE(read_text(dir / "A" / "dump.lammpstrj") == read_text(B / "dump.lammpstrj")) << "dump differs";
+  EXPECT_TRUE(read_text(dir / "A" / "series.csv") == read_text(B / "series.csv")) << "series.csv differs";
   // The killed part's video.mp4 was never closed (no index): the parts are
   // kept, not joined, and the summary lists both (a join leaves one, video.mp4).
   EXPECT_GE(video_frames(B / "video_part2.mp4"), 1);
@@ -333,13 +316,13 @@ TEST(ReliabilityCli, KilledRunResumesFromThePreviousCheckpoint) {
 // SIGTERM exits 143 with a checkpoint; a second signal exits at once,
 // without the final summary (it stays "incomplete").
 TEST(ReliabilityCli, SigtermAndASecondSignal) {
-  const fs::path dir = fresh_dir("sigterm");
+  const fs::path dir = empty_dir("sigterm");
   const auto args = small_run(3.0);
   {
-    Child c(with({"run", stripes(), "--out", (dir / "T").string()}, args), dir / "T.log");
+    Child c(with({"run", kStripes, "--out", (dir / "T").string()}, args), dir / "T.log");
     ASSERT_TRUE(wait_for(c, [&] { return size_of(dir / "T" / "series.csv") > 2000; }));
     c.signal(SIGTERM);
-    EXPECT_EQ(c.wait(), 143) << read_file(dir / "T.log");
+    EXPECT_EQ(c.wait(), 143) << read_text(dir / "T.log");
     const nlohmann::json s = summary(dir / "T");
     EXPECT_EQ(s["interrupted"], true);
     EXPECT_EQ(s["signal"], "SIGTERM");
@@ -347,15 +330,15 @@ TEST(ReliabilityCli, SigtermAndASecondSignal) {
     EXPECT_GE(video_frames(dir / "T" / "video.mp4"), 1);
   }
   {
-    Child c(with({"run", stripes(), "--out", (dir / "U").string()}, args), dir / "U.log");
+    Child c(with({"run", kStripes, "--out", (dir / "U").string()}, args), dir / "U.log");
     ASSERT_TRUE(wait_for(c, [&] { return size_of(dir / "U" / "series.csv") > 2000; }));
     c.signal(SIGINT);
     c.signal(SIGTERM);  // another signal, so that the two cannot merge
     // 128 + whichever of the two the kernel delivered second.
     const int rc = c.wait();
-    EXPECT_TRUE(rc == 130 || rc == 143) << rc << "\n" << read_file(dir / "U.log");
+    EXPECT_TRUE(rc == 130 || rc == 143) << rc << "\n" << read_text(dir / "U.log");
     EXPECT_EQ(summary(dir / "U")["status"], "incomplete");
-    EXPECT_NE(read_file(dir / "U.log").find("second signal: exiting at once"), std::string::npos);
+    EXPECT_NE(read_text(dir / "U.log").find("second signal: exiting at once"), std::string::npos);
   }
   fs::remove_all(dir);
 }
@@ -365,13 +348,13 @@ TEST(ReliabilityCli, SigtermAndASecondSignal) {
 // failure_state.lammpstrj and a checkpoint from which resume meets the same
 // failure.
 TEST(ReliabilityCli, GuardStopsABlownUpRunReproducibly) {
-  const fs::path dir = fresh_dir("guard");
+  const fs::path dir = empty_dir("guard");
   const std::vector<std::string> args = {"--set", "contact.kn=10", "--set", "run.dt=1e-4", "--set",
                                          "run.duration=5", "--threads", "1", "--no-progress", "--no-video"};
   const fs::path F = dir / "F";
-  ASSERT_EQ(run_binary(with({"run", stripes(), "--out", F.string()}, args), dir / "F.log"), 1)
-      << read_file(dir / "F.log");
-  const std::string log = read_file(dir / "F.log");
+  ASSERT_EQ(run_binary(with({"run", kStripes, "--out", F.string()}, args), dir / "F.log"), 1)
+      << read_text(dir / "F.log");
+  const std::string log = read_text(dir / "F.log");
   for (const char* w : {"error: disc ", "at step ", "backend reference", "overlaps disc", "likely cause: contacts too soft",
                         "contact.kn = 10", "to reproduce: trayseg resume"})
     EXPECT_NE(log.find(w), std::string::npos) << log;
@@ -385,7 +368,7 @@ TEST(ReliabilityCli, GuardStopsABlownUpRunReproducibly) {
   ASSERT_TRUE(fs::exists(F / kCheckpointFile));
   EXPECT_LT(read_checkpoint(F / kCheckpointFile).step, step);
   ASSERT_EQ(run_binary({"resume", F.string(), "--threads", "1", "--no-progress"}, dir / "R.log"), 1)
-      << read_file(dir / "R.log");
+      << read_text(dir / "R.log");
   const nlohmann::json r = summary(F);
   EXPECT_EQ(r["failure_details"]["step"], step);
   EXPECT_EQ(r["failure_details"]["disc"], disc);
@@ -397,20 +380,20 @@ TEST(ReliabilityCli, GuardStopsABlownUpRunReproducibly) {
 // outputs up to the checkpoint are those of the uninterrupted run, the
 // resumed run has the same frames and rows; what follows departs from it.
 TEST(ReliabilityCli, Box2DResumeContinuesTheRun) {
-  const fs::path dir = fresh_dir("box2d");
+  const fs::path dir = empty_dir("box2d");
   const auto args = with(small_run(12.0, "box2d"), {"--no-video"});
-  ASSERT_EQ(run_binary(with({"run", stripes(), "--out", (dir / "A").string()}, args), dir / "A.log"), 0)
-      << read_file(dir / "A.log");
-  Child b(with({"run", stripes(), "--out", (dir / "B").string()}, args), dir / "B.log");
+  ASSERT_EQ(run_binary(with({"run", kStripes, "--out", (dir / "A").string()}, args), dir / "A.log"), 0)
+      << read_text(dir / "A.log");
+  Child b(with({"run", kStripes, "--out", (dir / "B").string()}, args), dir / "B.log");
   ASSERT_TRUE(wait_for(b, [&] { return size_of(dir / "B" / "dump.lammpstrj") > 100000; }))
       << "the run ended before the signal; make it longer";
   b.signal(SIGINT);
-  ASSERT_EQ(b.wait(), 130) << read_file(dir / "B.log");
+  ASSERT_EQ(b.wait(), 130) << read_text(dir / "B.log");
   const Checkpoint c = read_checkpoint(dir / "B" / kCheckpointFile);
   ASSERT_EQ(run_binary({"resume", (dir / "B").string(), "--threads", "1", "--no-progress"}, dir / "R.log"), 0)
-      << read_file(dir / "R.log");
-  const std::string da = read_file(dir / "A" / "dump.lammpstrj"), db = read_file(dir / "B" / "dump.lammpstrj");
-  const std::string sa = read_file(dir / "A" / "series.csv"), sb = read_file(dir / "B" / "series.csv");
+      << read_text(dir / "R.log");
+  const std::string da = read_text(dir / "A" / "dump.lammpstrj"), db = read_text(dir / "B" / "dump.lammpstrj");
+  const std::string sa = read_text(dir / "A" / "series.csv"), sb = read_text(dir / "B" / "series.csv");
   EXPECT_EQ(da.substr(0, c.dump.bytes), db.substr(0, c.dump.bytes));
   EXPECT_EQ(sa.substr(0, c.series.bytes), sb.substr(0, c.series.bytes));
   auto count = [](const std::string& s, const std::string& w) {
@@ -438,16 +421,16 @@ TEST(ReliabilityCli, Box2DResumeContinuesTheRun) {
 // so on stderr; the output folder was never made. Before, it exited 130 in
 // silence.
 TEST(ReliabilityCli, SignalWhilePackingSaysSoAndWritesNothing) {
-  const fs::path dir = fresh_dir("packing_signal");
+  const fs::path dir = empty_dir("packing_signal");
   Child c({"run", std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/glass.toml", "--out", (dir / "out").string(),
            "--no-video"},
           dir / "log");
-  ASSERT_TRUE(wait_for(c, [&] { return read_file(dir / "log").find("packing") != std::string::npos; }));
+  ASSERT_TRUE(wait_for(c, [&] { return read_text(dir / "log").find("packing") != std::string::npos; }));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  ASSERT_TRUE(c.running()) << "packing ended before the signal: " << read_file(dir / "log");
+  ASSERT_TRUE(c.running()) << "packing ended before the signal: " << read_text(dir / "log");
   c.signal(SIGINT);
   EXPECT_EQ(c.wait(30), 130);
-  const std::string log = read_file(dir / "log");
+  const std::string log = read_text(dir / "log");
   EXPECT_NE(log.find("trayseg: interrupted while preparing the run"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(dir / "out"));
 }

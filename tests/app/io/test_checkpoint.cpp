@@ -147,9 +147,7 @@ INSTANTIATE_TEST_SUITE_P(
     [](const ::testing::TestParamInfo<Damage>& i) { return i.param.name; });
 
 TEST(Checkpoint, AtomicWriteKeepsThePreviousOne) {
-  const fs::path dir = fs::temp_directory_path() / "trayseg_checkpoint_atomic";
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = empty_dir("checkpoint_atomic");
   Checkpoint a = sample_checkpoint(), b = sample_checkpoint();
   a.step = 100;
   b.step = 200;
@@ -175,7 +173,7 @@ TEST(Checkpoint, AtomicWriteKeepsThePreviousOne) {
 }
 
 TEST(Checkpoint, MarkOfPrefix) {
-  const fs::path f = fs::temp_directory_path() / "trayseg_checkpoint_mark.txt";
+  const fs::path f = temp_path("checkpoint_mark.txt");
   std::ofstream(f, std::ios::binary) << "123456789 and more";
   const OutputMark m = mark_of_prefix(f, 9);
   EXPECT_EQ(m.bytes, 9u);

@@ -103,9 +103,7 @@ TEST(Dump, RefusesAtomLinesByColumn) {
 // (LAMMPS wraps only at re-neighbouring); trayseg's own frames read back
 // bit for bit and write out the same bytes.
 TEST(LammpsDump, ReadsLammpsDumpsAndKeepsTrayseg) {
-  const fs::path dir = fs::temp_directory_path() / ("trayseg_lammps_dump_" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = empty_dir("lammps_dump");
   write_text(dir / "l.lammpstrj",
              "ITEM: UNITS\ncgs\nITEM: TIME\n0.25\nITEM: TIMESTEP\n41667\nITEM: NUMBER OF ATOMS\n2\n"
              "ITEM: BOX BOUNDS pp ff pp\n-20 20\n-10 10\n-0.5 0.5\n"

@@ -3,6 +3,7 @@
 // written: tests/app/cli/test_run.cpp.)
 #include "app/setup/initial_state.hpp"
 #include "app/io/scenario.hpp"
+#include "tests/helpers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,14 +15,7 @@
 namespace trayseg {
 namespace {
 
-const std::string kBase = R"(
-[run]
-duration = 1.0
-[species.big]
-area_fraction = 0.30
-[species.small]
-area_fraction = 0.34
-)";
+const std::string& kBase = test::kBaseScenario;
 
 std::string error_of(const std::string& text, const std::vector<std::string>& sets = {}) {
   try {
@@ -267,7 +261,7 @@ TEST(Scenario, AFolderIsNotAScenarioFile) {
 // Keys valid one by one but not together: the message names the --set in
 // play, not only the file (whose own value is fine).
 TEST(Scenario, CombinationErrorNamesTheOverrides) {
-  const std::string file = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
+  const std::string& file = test::kStripes;
   try {
     load_scenario(file, {"tray.Ly=0.5"});
     FAIL() << "a tray narrower than two discs was accepted";
@@ -292,19 +286,20 @@ TEST(Scenario, CombinationErrorNamesTheOverrides) {
 namespace trayseg {
 namespace {
 
+// A dump of one big disc on a 40 x 20 cm tray.
+const std::string kOneDiscDump = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp ff pp\n"
+                                 "0 40\n0 20\n-0.5 0.5\nITEM: ATOMS id type radius x y vx vy\n1 1 0.5 3 4 0 0\n";
+
 // A relative init.file is looked up in the scenario file's folder first,
 // then in the working directory; the resolved scenario holds the absolute
 // path found, and a refusal names every path tried.
 TEST(Scenario, RelativeInitFileIsFoundFromTheScenariosFolderThenTheWorkingDirectory) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "trayseg_init_file";
-  fs::remove_all(dir);
+  const fs::path dir = test::fresh_dir("init_file");
   fs::create_directories(dir / "scen");
   fs::create_directories(dir / "runs" / "r");
-  const std::string dump = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp ff pp\n"
-                           "0 40\n0 20\n-0.5 0.5\nITEM: ATOMS id type radius x y vx vy\n1 1 0.5 3 4 0 0\n";
-  std::ofstream(dir / "scen" / "d.lammpstrj") << dump;
-  std::ofstream(dir / "runs" / "r" / "dump.lammpstrj") << dump;
+  std::ofstream(dir / "scen" / "d.lammpstrj") << kOneDiscDump;
+  std::ofstream(dir / "runs" / "r" / "dump.lammpstrj") << kOneDiscDump;
   std::ofstream(dir / "scen" / "beside.toml") << "[init]\nkind = \"file\"\nfile = \"d.lammpstrj\"\n";
   std::ofstream(dir / "scen" / "root.toml") << "[init]\nkind = \"file\"\nfile = \"runs/r\"\n";
   std::ofstream(dir / "scen" / "none.toml") << "[init]\nkind = \"file\"\nfile = \"runs/none\"\n";
@@ -335,17 +330,14 @@ TEST(Scenario, RelativeInitFileIsFoundFromTheScenariosFolderThenTheWorkingDirect
 TEST(ScenarioFiles, AllLoad) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::path(TRAYSEG_SOURCE_DIR) / "scenarios";
-  const fs::path dump = fs::temp_directory_path() / "trayseg_scenarios_test.lammpstrj";
-  {
-    std::ofstream(dump) << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp ff pp\n"
-                           "0 40\n0 20\n-0.5 0.5\nITEM: ATOMS id type radius x y vx vy\n1 1 0.5 3 4 0 0\n";
-  }
+  const fs::path dump = test::temp_path("scenarios_test.lammpstrj");
+  std::ofstream(dump) << kOneDiscDump;
   int n = 0;
   for (const auto& e : fs::directory_iterator(dir)) {
     if (e.path().extension() != ".toml") continue;
     ++n;
     std::vector<std::string> sets;
-    const std::string text = [&] { std::ifstream in(e.path()); std::stringstream ss; ss << in.rdbuf(); return ss.str(); }();
+    const std::string text = test::read_text(e.path());
     if (text.find("kind = \"file\"") != std::string::npos) sets.push_back("init.file=" + dump.string());
     EXPECT_NO_THROW(load_scenario(e.path().string(), sets)) << e.path();
   }

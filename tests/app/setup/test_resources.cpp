@@ -8,19 +8,18 @@
 #include "app/io/scenario.hpp"
 #include "app/setup/initial_state.hpp"
 #include "app/setup/resources.hpp"
+#include "tests/helpers.hpp"
 
 #include <gtest/gtest.h>
 
 #include <chrono>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sys/wait.h>
 
 namespace trayseg {
 namespace {
 
-const std::string kStripes = std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml";
+using test::kStripes;
 
 ResourceOptions with_memory(double bytes, int threads = 1) {
   ResourceOptions o;
@@ -75,19 +74,13 @@ TEST(Resources, HugeTrayIsRefusedOrAnnounced) {
   EXPECT_NE(warnings[0].find("above a day"), std::string::npos) << warnings[0];
 }
 
-int run_cli(const std::string& args) {
-  const int rc = std::system((std::string(TRAYSEG_BINARY) + " " + args + " 2>/dev/null").c_str());
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-
 // The command: 1e11 discs ended in std::bad_alloc (exit 134); it is
 // now refused at once, before any folder is made.
 TEST(Resources, TrayOfAHundredBillionDiscsIsRefusedAtOnce) {
   namespace fs = std::filesystem;
-  const fs::path out = fs::temp_directory_path() / "trayseg_resources_huge";
-  fs::remove_all(out);
+  const fs::path out = test::fresh_dir("resources_huge");
   const auto t0 = std::chrono::steady_clock::now();
-  EXPECT_EQ(run_cli("run " + kStripes + " --set tray.Lx=400000 --set tray.Ly=200000 --out " + out.string()), 2);
+  EXPECT_EQ(test::run_trayseg("run " + kStripes + " --set tray.Lx=400000 --set tray.Ly=200000 --out " + out.string()), 2);
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 30);
   EXPECT_FALSE(fs::exists(out));
   try {
@@ -103,8 +96,7 @@ TEST(Resources, TrayOfAHundredBillionDiscsIsRefusedAtOnce) {
 // can hold (a header announcing 99999999 atoms in a few bytes).
 TEST(Resources, DumpStartCountsTheDumpsDiscs) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / "trayseg_resources_dump";
-  fs::create_directories(dir);
+  const fs::path dir = test::empty_dir("resources_dump");
   const std::string head = "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n";
   const std::string rest = "\nITEM: BOX BOUNDS pp ff pp\n0 40\n0 20\n-0.5 0.5\nITEM: ATOMS id type radius x y vx vy\n"
                            "1 1 0.5 3 4 0 0\n2 2 0.35 8 4 0 0\n";
