@@ -433,6 +433,7 @@ TEST(ReliabilityCli, SignalWhilePackingSaysSoAndWritesNothing) {
   const std::string log = read_text(dir / "log");
   EXPECT_NE(log.find("trayseg: interrupted while preparing the run"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(dir / "out"));
+  fs::remove_all(dir);
 }
 
 }  // namespace
