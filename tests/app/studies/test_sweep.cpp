@@ -3,6 +3,7 @@
 #include "tests/helpers.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <cstdio>
@@ -55,6 +56,34 @@ TEST(Sweep, RunsPointsResumesAndRefusesAnotherSweep) {
   // where a point that cannot be packed was left out above.
   EXPECT_EQ(run_binary(common + " --grid species.small.area_fraction=0.1,abc"), 2);
   EXPECT_FALSE(fs::exists(out));
+}
+
+// phase_diagram.csv's stationarity is analyze's, with the same window, and
+// a rerun on the folder with another --stationary-window reclassifies the
+// points without rerunning them.
+TEST(Sweep, StationarityAgreesWithAnalyzeAndFollowsTheWindow) {
+  const fs::path out = fresh_dir("sweep_stationary");
+  const std::string common = "sweep " + kStripes + " --set run.duration=3 --set run.dt=4e-5 --window 1 "
+                             "--grid species.small.area_fraction=0.1 --grid species.big.area_fraction=0.1 "
+                             "--jobs 1 --no-progress --out " + out.string();
+  ASSERT_EQ(run_binary(common + " --stationary-window 100"), 0);
+  auto rows = read_csv_cells(out / "phase_diagram.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(cell(rows, 1, "stationary"), "0");  // 3 s of frames, a 100-s window
+  EXPECT_EQ(cell(rows, 1, "stationary_since"), "nan");
+  const auto stamp = fs::last_write_time(out / "p000" / "summary.json");
+  ASSERT_EQ(run_binary(common + " --stationary-window 1"), 0);
+  EXPECT_EQ(fs::last_write_time(out / "p000" / "summary.json"), stamp);  // not rerun
+  rows = read_csv_cells(out / "phase_diagram.csv");
+  const fs::path json = out / "analysis" / "analysis.json";
+  ASSERT_EQ(run_binary("analyze " + (out / "p000").string() + " --stationary-window 1 --out " +
+                       (out / "analysis").string()), 0);
+  const auto st = nlohmann::json::parse(test::read_text(json))["stationarity"];
+  const bool stationary = st["stationary"].get<bool>();
+  EXPECT_EQ(cell(rows, 1, "stationary"), stationary ? "1" : "0") << st.dump();
+  if (stationary) EXPECT_NEAR(std::stod(cell(rows, 1, "stationary_since")), st["since"].get<double>(), 1e-9);
+  else EXPECT_EQ(cell(rows, 1, "stationary_since"), "nan");
+  fs::remove_all(out);
 }
 
 // A run.seed axis pools each setting's seeds into ensemble.csv: the mean and
