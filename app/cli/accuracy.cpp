@@ -49,6 +49,10 @@ Subcommand add_accuracy(CLI::App& app) {
       ->capture_default_str();
   off_flag(c, "--no-lammps", o->lammps, "no LAMMPS rows");
   c->add_option("--cost-seconds", o->cost_seconds, "wall time per cost measurement (s)")->capture_default_str();
+  c->add_option("--phases", o->phases,
+                "contact-start phases within a step per head-on case; restitution and contact time are the "
+                "worst case over them")
+      ->capture_default_str();
   add_stage_options(c, *o);
   c->add_option("--jobs", o->jobs, "measurements at once, one thread each")->capture_default_str();
   c->add_flag("--force", o->force, "write into a non-empty output folder");

@@ -73,6 +73,7 @@ std::string check_options(const AccuracyOptions& o, const Model& scene_model) {
   if (!(o.stat.sample_interval > 0) || o.stat.sample_interval > o.stat.duration - o.stat.equilibrate)
     return "--sample-interval " + fmt(o.stat.sample_interval, "%g") + ": need 0 < interval <= duration - equilibrate (s)";
   if (o.jobs < 1) return "--jobs " + std::to_string(o.jobs) + ": at least 1";
+  if (o.phases < 1 || o.phases > 10000) return "--phases " + std::to_string(o.phases) + ": allowed 1..10000";
   const SegregationStage& sg = o.segregation;
   if (!sg.settings.empty()) {
     if (sg.seeds < 1) return "--segregation-seeds " + std::to_string(sg.seeds) + ": at least 1";
@@ -217,7 +218,7 @@ void add_setting_jobs(Study& st, std::size_t i, std::vector<Job>& jobs) {
   jobs.push_back({[&st, i, lmp, dir]() {
                     Measurement& m = st.ms[i];
                     if (!lmp) {
-                      m.det = measure_deterministic(m.setting);
+                      m.det = measure_deterministic(m.setting, st.o.phases);
                       for (const std::string& f : m.det.failures)
                         std::fprintf(stderr, "note: %s: stopped: %s\n", m.setting.label().c_str(), f.c_str());
                       return;
@@ -295,6 +296,7 @@ void write_report(const Study& st, std::chrono::steady_clock::time_point t_start
   mark_pareto(rows);
   write_measurements(out / "measurements.csv", ms);
   write_csv(out / "speed_vs_error.csv", rows);
+  write_phase_scans(out / "phase_scan.csv", ms);
   if (!st.seg_rows.empty())
     write_segregation_runs(out / "segregation.csv", st.settings, st.seg_rows, st.seg_runs, st.o.segregation.first_seed);
   std::vector<Measurement> ref_ladder;
@@ -309,10 +311,11 @@ void write_report(const Study& st, std::chrono::steady_clock::time_point t_start
   if (!plot.ok) std::cerr << "warning: speed_vs_error.png not drawn: " << plot.message << "\n";
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   const std::string md = markdown(rows, default_tolerances(), st.o, convergence_section(ref_ladder, ref_rows),
-                                  segregation_section(ms, rows, st.seg_rows, st.o), wall, st.lammps_note);
+                                  phase_section(ms, rows, st.o.phases), segregation_section(ms, rows, st.seg_rows, st.o),
+                                  wall, st.lammps_note);
   std::ofstream(out / "speed_vs_error.md") << md;
   std::cout << md;
-  std::cerr << "wrote " << out.string() << "/speed_vs_error.{csv,md,png,gp}, measurements.csv"
+  std::cerr << "wrote " << out.string() << "/speed_vs_error.{csv,md,png,gp}, measurements.csv, phase_scan.csv"
             << (st.seg_rows.empty() ? "" : ", segregation.csv") << " in " << fmt(wall, "%.0f") << " s\n";
 }
 

@@ -83,9 +83,14 @@ std::vector<CollisionCase> collision_cases() {
   return c;
 }
 
-Collision measure_collision(const Setting& s, const CollisionCase& c, std::string* failure) {
+Collision measure_collision(const Setting& s, const CollisionCase& c, std::string* failure, double phase) {
   const Model m = isolated_model(s.dt);
-  const double gap = 0.01;  // cm between the surfaces at the start
+  // The surfaces 0.01 cm apart, moved by `phase` of a step's travel, less the
+  // whole steps of free flight beyond the last two: the same contact start
+  // within its step, without the 0.1 s approach of the slowest case.
+  const double step = c.speed * s.dt;  // cm travelled per step before the contact
+  const double whole = std::floor(0.01 / step);
+  const double gap = 0.01 - std::max(0.0, whole - 2) * step + phase * step;  // cm
   const double Da = case_diameter(c.a), Db = c.b < 0 ? 0 : case_diameter(c.b);
   DiscState d;
   if (c.b < 0) {
@@ -109,7 +114,10 @@ Collision measure_collision(const Setting& s, const CollisionCase& c, std::strin
       return r;
     }
     const double now = overlap(), t = sim.time();
-    if (prev <= 0 && now > 0) { t_in = t - s.dt * now / (now - prev); touched = true; }
+    if (prev <= 0 && now > 0) {
+      t_in = t - s.dt * now / (now - prev);  // the overlap is linear in t before the contact: exact
+      touched = true;
+    }
     if (prev > 0 && now <= 0 && touched) { t_out = t - s.dt * now / (now - prev); break; }
     // An impulse solver (Box2D) may reverse the velocities without the
     // reported state ever overlapping: an instantaneous contact, t_c = 0.
@@ -124,6 +132,63 @@ Collision measure_collision(const Setting& s, const CollisionCase& c, std::strin
   }
   r.e = c.b < 0 ? st.vy[0] / c.speed : (st.vx[1] - st.vx[0]) / c.speed;
   r.tc = t_out - t_in;
+  r.start_phase = t_in / s.dt - std::floor(t_in / s.dt);
+  return r;
+}
+
+std::vector<double> contact_phases(int n) {
+  std::vector<double> p;
+  for (int k = 0; k < n; ++k) p.push_back(double(k) / n);
+  return p;
+}
+
+PhaseScan scan_collision(const Setting& s, const CollisionCase& c, int phases, std::string* failure) {
+  const Model m = isolated_model(s.dt);
+  const double e_law = m.restitution, tc_law = (c.b < 0 ? m.wall(c.a) : m.pair(c.a, c.b)).contact_time;
+  PhaseScan r;
+  double e_sum = 0, tc_sum = 0, e_worst = 0, tc_worst = 0;
+  int measured = 0;
+  auto one = [&](double phase) {
+    std::string why;
+    const Collision k = measure_collision(s, c, &why, phase);
+    ++r.phases;
+    r.start_phase.push_back(k.start_phase);
+    if (!std::isfinite(k.e) || !std::isfinite(k.tc)) {
+      if (failure && failure->empty() && !why.empty()) *failure = "phase " + fmt(phase, "%g") + ": " + why;
+      ++r.unmeasured;
+      return;
+    }
+    const double de = std::fabs(k.e / e_law - 1), dtc = std::fabs(k.tc / tc_law - 1);
+    if (measured == 0 || de > e_worst) r.worst_phase = phase;
+    e_worst = std::max(e_worst, de);
+    tc_worst = std::max(tc_worst, dtc);
+    e_sum += de;
+    tc_sum += dtc;
+    r.e_min = measured == 0 ? k.e : std::min(r.e_min, k.e);
+    r.e_max = measured == 0 ? k.e : std::max(r.e_max, k.e);
+    ++measured;
+  };
+  for (const double phase : contact_phases(phases)) one(phase);
+  // e jumps where the contact's start or end crosses a step (the dashpot
+  // force switches on and off at once), and the band between the two can be
+  // narrower than 1 / phases: also start it kEdge of a step either side of
+  // a step boundary (the start phase of phase 0 is measured, so phase
+  // 1 - s0 +- kEdge starts the contact there).
+  constexpr double kEdge = 1e-4;  // of a step (1)
+  const double s0 = r.start_phase.empty() ? kNaN : r.start_phase.front();
+  if (phases > 0 && std::isfinite(s0))
+    for (const double to : {kEdge, 1 - kEdge}) {
+      const double p = to - s0;
+      one(p - std::floor(p));
+    }
+  if (measured > 0) {
+    r.e_mean = e_sum / measured;
+    r.tc_mean = tc_sum / measured;
+  }
+  if (measured > 0 && r.unmeasured == 0) {  // a worst case over some of the phases is not the worst case
+    r.e_worst = e_worst;
+    r.tc_worst = tc_worst;
+  }
   return r;
 }
 
@@ -198,7 +263,7 @@ std::array<double, 3> measure_chain(const Setting& s, const ChainCase& c, std::s
   return {st.vx[0] / v, st.vx[1] / v, st.vx[2] / v};
 }
 
-Deterministic measure_deterministic(const Setting& s) {
+Deterministic measure_deterministic(const Setting& s, int phases) {
   Deterministic r;
   std::string why;
   auto note = [&](const std::string& name) {
@@ -212,6 +277,9 @@ Deterministic measure_deterministic(const Setting& s) {
   for (const auto& c : collision_cases()) {
     r.collisions.push_back(measure_collision(s, c, &why));
     note(c.name());
+    if (phases <= 0) continue;
+    r.scans.push_back(scan_collision(s, c, phases, &why));
+    note(c.name() + " phase scan");
   }
   for (const auto& c : chain_cases()) {
     r.chains.push_back(measure_chain(s, c, &why));

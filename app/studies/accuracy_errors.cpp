@@ -15,12 +15,25 @@ using namespace detail;
 const char* observable_name(int o) {
   static const char* n[] = {"free_amplitude", "free_phase",  "restitution",       "contact_time",
                             "chain",          "kT_big",      "kT_small",          "wall_pressure",
-                            "gr_distance",    "segregation_order", "stripe_count"};
+                            "gr_distance",    "segregation_order", "segregation_order_cg", "stripe_count",
+                            "stripe_count_rs"};
   static_assert(sizeof n / sizeof n[0] == kObservableCount);
   return o >= 0 && o < kObservableCount ? n[o] : "?";
 }
 
-bool measured_at_chosen_settings(int o) { return o == kSegregationOrder || o == kStripeCount; }
+const char* group_name(int g) {
+  static const char* n[] = {"contact", "statistical", "segregation"};
+  static_assert(sizeof n / sizeof n[0] == kGroupCount);
+  return g >= 0 && g < kGroupCount ? n[g] : "?";
+}
+
+int group_of(int o) {
+  if (o <= kChain) return kContactGroup;
+  if (o <= kGrDistance) return kStatisticalGroup;
+  return kSegregationGroup;
+}
+
+bool measured_at_chosen_settings(int o) { return group_of(o) == kSegregationGroup; }
 
 std::array<double, kObservableCount> default_tolerances() {
   std::array<double, kObservableCount> t{};
@@ -34,9 +47,47 @@ std::array<double, kObservableCount> default_tolerances() {
   t[kWallPressure] = 0.05;    // 5% of the pressure
   t[kGrDistance] = 0.05;      // relative L2 distance between g(r) curves
   t[kSegregationOrder] = 0.02;  // order parameter (0 mixed, 1 segregated): about the sd of one run at 100 s
+  t[kSegregationOrderCg] = 0.03;  // order_cg (0 random, 1 pure cells): about the sd of one run at 100 s
   t[kStripeCount] = 0.5;      // stripe pairs: half a pair on average
+  t[kStripeCountRs] = 0.5;    // stripe pairs: half a pair on average
   return t;
 }
+
+namespace {
+
+// Restitution and contact time against the law: the worst case of the phase
+// scans if there are, else of the one phase of each case.
+void collision_errors(const Deterministic& d, double dt, AccuracyRow& row) {
+  const auto cases = collision_cases();
+  double e = 0, tc = 0, e_sum = 0, tc_sum = 0;
+  if (!d.scans.empty() && d.scans.size() == cases.size()) {
+    for (const PhaseScan& p : d.scans) {
+      fold_max(e, p.e_worst);
+      fold_max(tc, p.tc_worst);
+      e_sum += p.e_mean;
+      tc_sum += p.tc_mean;
+    }
+    row.phase_scanned = true;
+  } else if (!d.collisions.empty() && d.collisions.size() == cases.size()) {
+    const Model m = isolated_model(dt);
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      const double tc_law = (cases[i].b < 0 ? m.wall(cases[i].a) : m.pair(cases[i].a, cases[i].b)).contact_time;
+      const double de = rel(d.collisions[i].e, m.restitution), dtc = rel(d.collisions[i].tc, tc_law);
+      fold_max(e, de);
+      fold_max(tc, dtc);
+      e_sum += de;
+      tc_sum += dtc;
+    }
+  } else {
+    return;  // not measured
+  }
+  row.error[kRestitution] = e;
+  row.error[kContactTime] = tc;
+  row.restitution_mean = e_sum / double(cases.size());
+  row.contact_time_mean = tc_sum / double(cases.size());
+}
+
+}  // namespace
 
 AccuracyRow make_row(const Measurement& m, const Measurement& ref, const Measurement* seg_base) {
   AccuracyRow row;
@@ -56,15 +107,7 @@ AccuracyRow make_row(const Measurement& m, const Measurement& ref, const Measure
     row.error[kFreeAmplitude] = amp;
     row.error[kFreePhase] = phase;
   }
-  if (!d.collisions.empty() && d.collisions.size() == r.collisions.size()) {
-    double e = 0, tc = 0;
-    for (std::size_t i = 0; i < d.collisions.size(); ++i) {
-      fold_max(e, rel(d.collisions[i].e, r.collisions[i].e));
-      fold_max(tc, rel(d.collisions[i].tc, r.collisions[i].tc));
-    }
-    row.error[kRestitution] = e;
-    row.error[kContactTime] = tc;
-  }
+  collision_errors(d, m.setting.dt, row);
   if (!d.chains.empty() && d.chains.size() == r.chains.size()) {
     double c = 0;
     for (std::size_t i = 0; i < d.chains.size(); ++i)
@@ -96,14 +139,18 @@ AccuracyRow make_row(const Measurement& m, const Measurement& ref, const Measure
     }
   }
   if (m.seg && m.seg->failed > 0) {  // a run that blew up: the setting fails these observables
-    row.error[kSegregationOrder] = row.error[kStripeCount] = std::numeric_limits<double>::infinity();
+    for (int o : {kSegregationOrder, kSegregationOrderCg, kStripeCount, kStripeCountRs})
+      row.error[std::size_t(o)] = std::numeric_limits<double>::infinity();
   } else if (seg_base && m.seg && seg_base->seg && m.seg->runs > 0 && seg_base->seg->runs > 0) {
     const SegregationEnsemble &s = *m.seg, &q = *seg_base->seg;
-    auto bar = [](double a, double b) { return std::hypot(std::isfinite(a) ? a : 0.0, std::isfinite(b) ? b : 0.0); };
-    row.error[kSegregationOrder] = std::fabs(s.order - q.order);
-    row.error_bar[kSegregationOrder] = bar(s.order_se, q.order_se);
-    row.error[kStripeCount] = std::fabs(s.m_star - q.m_star);
-    row.error_bar[kStripeCount] = bar(s.m_star_se, q.m_star_se);
+    auto diff = [&](int o, double a, double sa, double b, double sb) {
+      row.error[std::size_t(o)] = std::fabs(a - b);
+      row.error_bar[std::size_t(o)] = std::hypot(std::isfinite(sa) ? sa : 0.0, std::isfinite(sb) ? sb : 0.0);
+    };
+    diff(kSegregationOrder, s.order, s.order_se, q.order, q.order_se);
+    diff(kSegregationOrderCg, s.order_cg, s.order_cg_se, q.order_cg, q.order_cg_se);
+    diff(kStripeCount, s.m_star, s.m_star_se, q.m_star, q.m_star_se);
+    diff(kStripeCountRs, s.stripes, s.stripes_se, q.stripes, q.stripes_se);
   }
   if (!m.cost.stable) row.error.fill(kNaN);  // an unstable setting has no meaningful error
   return row;
@@ -143,10 +190,22 @@ void mark_pareto(std::vector<AccuracyRow>& rows) {
     }
 }
 
+double judged_error(const std::vector<AccuracyRow>& rows, std::size_t i, int o) {
+  const AccuracyRow& r = rows[i];
+  double e = r.error[std::size_t(o)];
+  if (group_of(o) != kContactGroup) return e;
+  for (const auto& q : rows)
+    if (q.cost.stable && q.setting.backend == r.setting.backend && q.setting.velocity_iterations == r.setting.velocity_iterations &&
+        q.setting.substeps == r.setting.substeps && q.setting.dt < r.setting.dt)
+      fold_max(e, q.error[std::size_t(o)]);
+  return e;
+}
+
 Recommendation recommend(const std::vector<AccuracyRow>& rows, const std::string& backend,
-                         const std::array<double, kObservableCount>& tol) {
+                         const std::array<double, kObservableCount>& tol, int group) {
   Recommendation best;
   std::size_t best_fails = 0;
+  auto judged = [group](int o) { return group < 0 || group_of(o) == group; };
   // Observables no row of the backend measured (e.g. --no-statistical) are not judged.
   std::array<bool, kObservableCount> measured{};
   for (const auto& r : rows)
@@ -156,11 +215,16 @@ Recommendation recommend(const std::vector<AccuracyRow>& rows, const std::string
     const auto& r = rows[i];
     if (r.setting.backend != backend || !r.cost.stable || !std::isfinite(r.cost.wall_per_sim_s)) continue;
     std::vector<int> failed;
+    bool has_group = false;  // the row measured at least one judged observable of a chosen-settings group
     for (int o = 0; o < kObservableCount; ++o) {
-      const double e = r.error[std::size_t(o)];
+      if (!judged(o)) continue;
+      const double e = judged_error(rows, i, o);
       if (measured_at_chosen_settings(o) && std::isnan(e)) continue;
+      has_group = has_group || measured_at_chosen_settings(o);
       if (measured[std::size_t(o)] && !(e <= tol[std::size_t(o)])) failed.push_back(o);
     }
+    // The segregation group is judged only where it was measured: elsewhere nothing of it would fail.
+    if (group == kSegregationGroup && !has_group) continue;
     const bool better = best.row < 0 || failed.size() < best_fails ||
                         (failed.size() == best_fails && r.cost.wall_per_sim_s < rows[std::size_t(best.row)].cost.wall_per_sim_s);
     if (better) {

@@ -55,11 +55,16 @@ void write_segregation_runs(const std::filesystem::path& file, const std::vector
                             const std::vector<std::vector<SegregationRun>>& runs, int first_seed);
 // The sections of speed_vs_error.md, and the whole of it.
 std::string convergence_section(const std::vector<Measurement>& ref_ladder, const std::vector<AccuracyRow>& ref_rows);
-std::string peer_section(const std::vector<AccuracyRow>& rows, const std::string& lammps_note);
+std::string peer_section(const std::vector<AccuracyRow>& rows, const std::string& lammps_note,
+                         const std::array<double, kObservableCount>& tol);
+// phase_scan.csv: one row per scanned setting and collision case.
+void write_phase_scans(const std::filesystem::path& file, const std::vector<Measurement>& ms);
+// The restitution and contact time over the contact-start phases, per reference setting.
+std::string phase_section(const std::vector<Measurement>& ms, const std::vector<AccuracyRow>& rows, int phases);
 std::string segregation_section(const std::vector<Measurement>& ms, const std::vector<AccuracyRow>& rows,
                                 const std::vector<std::size_t>& seg_rows, const AccuracyOptions& o);
 std::string markdown(const std::vector<AccuracyRow>& rows, const std::array<double, kObservableCount>& tol,
-                     const AccuracyOptions& o, const std::string& convergence, const std::string& segregation,
-                     double wall_total, const std::string& lammps_note);
+                     const AccuracyOptions& o, const std::string& convergence, const std::string& phases,
+                     const std::string& segregation, double wall_total, const std::string& lammps_note);
 
 }  // namespace trayseg::accuracy::detail

@@ -143,30 +143,39 @@ SegregationRun measure_segregation_run(const Setting& s, const Model& scene, con
   }
   const DiscState& st = sim.state();
   r.order = segregation_order(st, m.Lx, m.Ly).order;
+  r.order_cg = coarse_segregation(st, m.Lx, m.Ly).order;
   r.m_star = stripe_pattern(big_structure_factor(st, m.Lx, m.Ly), m.Lx).m_star;
+  r.stripes = stripe_profile(st, m.Lx).count;
   r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;
 }
 
 SegregationEnsemble segregation_ensemble(const std::vector<SegregationRun>& runs) {
   SegregationEnsemble e;
-  std::vector<double> order, mstar, wall;
+  std::vector<double> order, order_cg, mstar, stripes, wall;
   for (const auto& r : runs) {
     if (!r.ok) {
       ++e.failed;
       continue;
     }
     order.push_back(r.order);
+    order_cg.push_back(r.order_cg);
     mstar.push_back(double(r.m_star));
+    stripes.push_back(double(r.stripes));
     wall.push_back(r.wall_s);
   }
   e.wall_s = moments(wall).mean;
   e.runs = int(order.size());
-  const Moments o = moments(order), ms = moments(mstar);
-  e.order = o.mean;
-  e.order_se = o.sem;
-  e.m_star = ms.mean;
-  e.m_star_se = ms.sem;
+  auto put = [](const std::vector<double>& v, double& mean, double& se, double& sd) {
+    const Moments m = moments(v);
+    mean = m.mean;
+    se = m.sem;
+    sd = m.sd;
+  };
+  put(order, e.order, e.order_se, e.order_sd);
+  put(order_cg, e.order_cg, e.order_cg_se, e.order_cg_sd);
+  put(mstar, e.m_star, e.m_star_se, e.m_star_sd);
+  put(stripes, e.stripes, e.stripes_se, e.stripes_sd);
   return e;
 }
 
