@@ -325,8 +325,9 @@ void mark_pareto(std::vector<AccuracyRow>& rows);
 // measured are not judged, and those measured_at_chosen_settings only in
 // the rows that have them. Returns -1 if the backend has no row.
 // group >= 0 (an ObservableGroup): only that group's observables are
-// judged, and for the segregation group only the rows that measured it are
-// candidates (-1 if none did). Rows are judged on judged_error.
+// judged (-1 if no row of the backend measured any of them), and for the
+// segregation group only the rows that measured it are candidates. Rows are
+// judged on judged_error.
 // The error row i is judged on for observable o: its own, but for the
 // contact-level observables the largest of its own and those of the stable
 // rows of its backend with the same iterations and sub-steps at a smaller

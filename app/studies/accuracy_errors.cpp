@@ -47,9 +47,12 @@ std::array<double, kObservableCount> default_tolerances() {
   t[kWallPressure] = 0.05;    // 5% of the pressure
   t[kGrDistance] = 0.05;      // relative L2 distance between g(r) curves
   t[kSegregationOrder] = 0.02;  // order parameter (0 mixed, 1 segregated): about the sd of one run at 100 s
-  t[kSegregationOrderCg] = 0.03;  // order_cg (0 random, 1 pure cells): about the sd of one run at 100 s
-  t[kStripeCount] = 0.5;      // stripe pairs: half a pair on average
-  t[kStripeCountRs] = 0.5;    // stripe pairs: half a pair on average
+  // The same rule as the order's: about the sd of one run at 100 s (6 seeds at 2e-4 s: 0.049).
+  t[kSegregationOrderCg] = 0.05;  // order_cg (0 random, 1 pure cells)
+  t[kStripeCount] = 0.5;      // stripe pairs: half a pair on average (one run's sd: 0.5-0.75)
+  // One pair: the real-space count spreads twice as wide as m* (6 seeds at 2e-4 s: sd 1.4, one
+  // of them a uniform profile, 0 bands).
+  t[kStripeCountRs] = 1.0;    // stripe pairs
   return t;
 }
 
@@ -211,6 +214,9 @@ Recommendation recommend(const std::vector<AccuracyRow>& rows, const std::string
   for (const auto& r : rows)
     if (r.setting.backend == backend)
       for (int o = 0; o < kObservableCount; ++o) measured[std::size_t(o)] = measured[std::size_t(o)] || std::isfinite(r.error[std::size_t(o)]);
+  bool any = group < 0;  // a group none of whose observables was measured has no recommendation
+  for (int o = 0; o < kObservableCount; ++o) any = any || (judged(o) && measured[std::size_t(o)]);
+  if (!any) return best;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const auto& r = rows[i];
     if (r.setting.backend != backend || !r.cost.stable || !std::isfinite(r.cost.wall_per_sim_s)) continue;

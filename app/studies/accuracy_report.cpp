@@ -293,8 +293,10 @@ std::string peer_section(const std::vector<AccuracyRow>& rows, const std::string
             "baseline, " << s.setting.label() << ", " << fmt(s.cost.wall_per_sim_s, "%.3g")
          << " wall s per simulated s: **" << fmt(l.cost.wall_per_sim_s / s.cost.wall_per_sim_s, "%.1f")
          << "x** less time than this LAMMPS row (issue 20's target: 100x).";
-    } else {
+    } else if (seg.row >= 0) {
       md << " Time to a segregation result: no reference setting measured by the segregation stage passes its tolerances.";
+    } else {
+      md << " Time to a segregation result: not measured (no reference setting in --segregation).";
     }
     md << "\n";
   }
@@ -423,7 +425,8 @@ std::string markdown(const std::vector<AccuracyRow>& rows, const std::array<doub
         for (int k = 0; k < kObservableCount; ++k) {
           const double e = r.error[std::size_t(k)], eb = r.error_bar[std::size_t(k)];
           if ((g >= 0 && group_of(k) != g) || !std::isfinite(e)) continue;
-          md << " " << observable_name(k) << " " << fmt(e, "%.3g") << (eb > 0 ? " +- " + fmt(eb, "%.2g") : std::string());
+          md << " " << observable_name(k) << " " << fmt(e, "%.3g") << (eb > 0 ? " +- " + fmt(eb, "%.2g") : std::string())
+             << (eb > tol[std::size_t(k)] / 2 ? " (unresolved: error bar above half the tolerance)" : "");
         }
         md << ".\n";
       } else {

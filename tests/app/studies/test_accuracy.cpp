@@ -381,6 +381,12 @@ TEST(AccuracyPareto, RecommendPerObservableGroup) {
   for (auto& r : rows)
     for (int o : {kSegregationOrder, kSegregationOrderCg, kStripeCount, kStripeCountRs}) r.error[std::size_t(o)] = NAN;
   EXPECT_EQ(recommend(rows, "x", tol, kSegregationGroup).row, -1);
+  // A group nothing measured (--no-statistical) has no recommendation.
+  std::vector<AccuracyRow> no_stat = rows;
+  for (auto& r : no_stat)
+    for (int o : {kKTBig, kKTSmall, kWallPressure, kGrDistance}) r.error[std::size_t(o)] = NAN;
+  EXPECT_EQ(recommend(no_stat, "x", tol, kStatisticalGroup).row, -1);
+  EXPECT_EQ(recommend(no_stat, "x", tol).row, 2);
   // Nothing in the contact group passes below 1.5e-6's tolerance: the cheapest failing the fewest.
   for (auto& r : rows) r.error[kChain] = 0.5;
   c = recommend(rows, "x", tol, kContactGroup);
