@@ -97,8 +97,10 @@ std::pair<double, double> core_round_trip(int a, int b) {
 // Throughput of `copies` independent single-thread runs at once, copy k
 // pinned to cores[k]: each runs `make_run()`'s block of steps over and over
 // until `seconds` of wall time have passed since all of them started, and
-// only whole blocks inside that window count. Nothing is shared between
-// the copies, so no threaded code can beat their sum on this machine.
+// its rate is its whole blocks over its own elapsed time (the block that
+// crosses the window counts, so a block longer than the window on a slow
+// or loaded machine gives a rate, not 0). Nothing is shared between the
+// copies, so no threaded code can beat their sum on this machine.
 double copies_at_once(const std::vector<int>& cores, int copies, double seconds,
                       const std::function<std::function<std::uint64_t()>()>& make_run) {
   using clock = std::chrono::steady_clock;
@@ -113,13 +115,12 @@ double copies_at_once(const std::vector<int>& cores, int copies, double seconds,
         ready.fetch_add(1);
         while (!go.load()) std::this_thread::yield();
         const auto t0 = clock::now();
-        double done = 0;
-        while (true) {
-          const double d = double(block());
-          if (std::chrono::duration<double>(clock::now() - t0).count() > seconds) break;
-          done += d;
+        double done = 0, elapsed = 0;
+        while (elapsed < seconds) {
+          done += double(block());
+          elapsed = std::chrono::duration<double>(clock::now() - t0).count();
         }
-        work[std::size_t(k)] = done / seconds;
+        work[std::size_t(k)] = done / elapsed;
       };
       if (!on_core(cores[std::size_t(k)], copy)) copy();  // unpinned if the core cannot be pinned
     });
