@@ -119,6 +119,14 @@ struct Box2DOptions {
   // Thickness of the two wall boxes (cm): a disc that overlaps a wall by
   // less than half of it is pushed back inside.
   double wall_thickness = 10.0;
+  // For `trayseg bench --box2d-glue` only, off otherwise (bool): each model
+  // step is the tray's placement and the b2World::Step calls alone -- no
+  // drag-and-noise update, no impulses read, no double-precision positions
+  // (they are copied from Box2D's once per advance call), no wrap, no
+  // ghosts -- so the physics is not the model's. The bench times it against
+  // the full step from the same state: the cost of this backend's own work.
+  // Not a scenario key and not in checkpoints.
+  bool bare_steps = false;
 };
 
 // What the backend did so far (cumulative since construction).

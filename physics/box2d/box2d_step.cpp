@@ -13,6 +13,10 @@ void Box2DBackend::advance(std::uint64_t nsteps) {
   const double hd = dt / S;   // the model's sub-step (s)
   const float h = float(hd);  // the same as Box2D sees it
   const std::size_t n = body_.size();
+  if (opt_.bare_steps) {
+    bare_advance(nsteps);
+    return;
+  }
   for (std::uint64_t s = 0; s < nsteps; ++s) {
     const Clock::time_point t0 = Clock::now();
     const std::uint64_t step = step_;
@@ -57,6 +61,36 @@ void Box2DBackend::advance(std::uint64_t nsteps) {
     ++step_;
     step_seconds_ += in_step;
     own_seconds_ += seconds(Clock::now() - t0) - in_step;
+  }
+}
+
+// Box2DOptions::bare_steps: the tray and the Steps alone, timed as the
+// full step times them; the positions are copied once at the end.
+void Box2DBackend::bare_advance(std::uint64_t nsteps) {
+  const double dt = m_.dt;
+  const int S = opt_.substeps;
+  const double hd = dt / S;
+  const float h = float(hd);
+  for (std::uint64_t s = 0; s < nsteps; ++s) {
+    const Clock::time_point t0 = Clock::now();
+    double in_step = 0;
+    for (int sub = 0; sub < S; ++sub) {
+      const double t_start = (double(step_) + double(sub) / S) * dt, t_mid = t_start + 0.5 * hd;
+      tray_->SetTransform(b2Vec2(float(m_.drive.position(t_start)), 0.0f), 0.0f);
+      tray_->SetLinearVelocity(b2Vec2(float(m_.drive.velocity(t_mid)), 0.0f));
+      const Clock::time_point a = Clock::now();
+      world_->Step(h, opt_.velocity_iterations, opt_.position_iterations);
+      in_step += seconds(Clock::now() - a);
+      ++world_steps_;
+    }
+    ++step_;
+    step_seconds_ += in_step;
+    own_seconds_ += seconds(Clock::now() - t0) - in_step;
+  }
+  for (std::size_t i = 0; i < body_.size(); ++i) {
+    const b2Vec2 p = body_[i]->GetPosition();
+    X_[i] = p.x;
+    Y_[i] = p.y;
   }
 }
 

@@ -66,6 +66,7 @@ class Box2DBackend final : public Backend {
   void collect_impulses();
   void track_positions(float h, double hd);
   void between_steps(float h);
+  void bare_advance(std::uint64_t nsteps);
   // Checkpoints (box2d_checkpoint.cpp).
   void put_settings(BlobWriter& w) const;
   void check_settings(BlobReader& r) const;

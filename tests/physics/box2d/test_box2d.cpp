@@ -605,3 +605,35 @@ TEST(Box2DBackendApi, FixedDiscsWallForcesAndState) {
 
 }  // namespace
 }  // namespace trayseg::test
+
+namespace trayseg::test {
+namespace {
+
+// Box2DOptions::bare_steps (for `trayseg bench --box2d-glue`): the Steps
+// alone. A disc moving across the seam keeps its velocity exactly (no drag,
+// no noise) and is not wrapped; the full step changes it and wraps it.
+TEST(Box2DBackendApi, BareStepsAreTheStepsAlone) {
+  const Model m = paper_model(1e-3, true, true);
+  DiscState d;
+  add_disc(d, 0, 1.0, m.Lx - 0.5, 10.0, 50.0, 0.0);
+  Box2DOptions bare;
+  bare.bare_steps = true;
+  EXPECT_FALSE(Box2DOptions{}.bare_steps);  // off by default
+  auto a = box2d(m, d, bare), b = box2d(m, d);
+  a->advance(60);  // 3 cm at 50 cm/s: past the seam and its 1 cm hysteresis
+  b->advance(60);
+  DiscState sa, sb;
+  a->read_state(sa);
+  b->read_state(sb);
+  EXPECT_EQ(a->step_count(), 60u);
+  EXPECT_EQ(sa.vx[0], 50.0);
+  EXPECT_EQ(sa.vy[0], 0.0);
+  EXPECT_NEAR(sa.x[0], 2.5, 1e-3);  // moved h v per Step, reported wrapped into [0, Lx)
+  EXPECT_EQ(box2d_stats(*a).wraps, 0u);
+  EXPECT_EQ(box2d_stats(*a).world_steps, 60u);
+  EXPECT_NE(sb.vx[0], 50.0);  // the full step: drag toward the tray's velocity, and noise
+  EXPECT_EQ(box2d_stats(*b).wraps, 1u);
+}
+
+}  // namespace
+}  // namespace trayseg::test
