@@ -42,6 +42,8 @@ add_library(trayseg_app STATIC
   studies/analyze.cpp
   studies/analyze_output.cpp
   studies/bench.cpp
+  studies/bench_glue.cpp
+  studies/bench_scale.cpp
   studies/compare.cpp
   studies/compare_lanes.cpp
   studies/compare_report.cpp

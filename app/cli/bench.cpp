@@ -16,6 +16,18 @@ Subcommand add_bench(CLI::App& app) {
   c->add_option("--seconds", o->seconds, "wall time per measurement (s)")->check(positive_real())->capture_default_str();
   c->add_option("--rounds", o->rounds, "alternating rounds, best kept")->check(positive_int())->capture_default_str();
   off_flag(c, "--no-per-core", o->per_core, "skip the single-thread runs pinned to each core");
+  c->add_option("--scale", o->scale,
+                "also the tray's Lx and Ly times sqrt(F) at the same area fractions (F times the discs), "
+                "e.g. 1,16,100: particle-steps/s on one thread, cost per particle-step against the smallest, "
+                "memory per disc, packing time")
+      ->delimiter(',')
+      ->check(positive_real());
+  c->add_option("--scale-warmup", o->scale_warmup, "simulated time before the --scale sizes are measured (s)")
+      ->check(positive_real())
+      ->capture_default_str();
+  c->add_flag("--box2d-glue", o->box2d_glue,
+              "also the Box2D backend's own work (drag, noise, seam) against bare b2World::Steps of the same bodies");
+  c->add_option("--json", o->json, "write every figure to this JSON file");
   return {c, [o] { return bench_command(*o); }};
 }
 

@@ -1,5 +1,7 @@
 #include "app/studies/bench.hpp"
 
+#include "app/io/summary.hpp"
+#include "app/studies/bench_parts.hpp"
 #include "physics/analysis/analysis.hpp"
 
 #include "app/setup/initial_state.hpp"
@@ -13,11 +15,13 @@
 
 #include <pthread.h>
 #include <sched.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <functional>
 #include <iostream>
 #include <map>
@@ -28,7 +32,25 @@
 #include <thread>
 
 namespace trayseg {
+namespace bench_detail {
+
+Simulation bench_simulation(const Scenario& s, const DiscState& init, int threads) {
+  SimulationOptions so;
+  so.guard = guard_limits(s.init_max_overlap);
+  return Simulation(make_backend(s, init, threads), so);
+}
+
+void run_to(Simulation& sim, std::uint64_t to) {
+  Outcome r = sim.run_until(to);
+  if (!r.ok()) throw Stopped{std::move(r)};
+}
+
+}  // namespace bench_detail
+
 namespace {
+using bench_detail::bench_simulation;
+using bench_detail::run_to;
+using bench_detail::Stopped;
 
 // The cores this process may run on.
 std::vector<int> allowed_cores() {
@@ -132,20 +154,14 @@ double copies_at_once(const std::vector<int>& cores, int copies, double seconds,
   return sum;
 }
 
-// A bench run: the scenario's backend from `init` on `threads` threads,
-// through a Simulation with the guard of `trayseg run`.
-Simulation bench_simulation(const Scenario& s, const DiscState& init, int threads) {
-  SimulationOptions so;
-  so.guard = guard_limits(s.init_max_overlap);
-  return Simulation(make_backend(s, init, threads), so);
-}
-
 // What the bench measured, round by round.
 struct BenchResults {
   std::map<int, double> best, core_best, copies_best;       // best rate per thread count, core, copies
   std::map<int, std::vector<double>> round_rate, round_copies;  // per thread count, each round's rate
   std::map<int, std::uint64_t> hash;                        // final state's hash per thread count
   std::map<int, std::vector<Backend::PhaseTime>> profile;   // of each thread count's first round
+  std::vector<int> cores;                                   // the cores measured one by one
+  double round_trip_ticks = 0, round_trip_ns = 0;           // a cache line between the first two cores and back
 };
 
 // Each round's ratios a[k] / b[k], and their median.
@@ -216,119 +232,187 @@ bool print_summary(const BenchOptions& o, BenchResults& res) {
   return same;
 }
 
-// A run the guard stopped ends the bench as a failed `trayseg run` ends.
-struct Stopped {
-  Outcome outcome;
-};
+// The file of --json, before any work: refused if it cannot be written.
+void check_json_file(const std::string& file) {
+  namespace fs = std::filesystem;
+  const fs::path p(file);
+  if (fs::is_directory(p)) throw ScenarioError("--json " + file + ": is a folder; name a file");
+  const fs::path dir = p.has_parent_path() ? p.parent_path() : fs::path(".");
+  if (!fs::is_directory(dir))
+    throw ScenarioError("--json " + file + ": the folder " + dir.string() + " does not exist");
+  if (access(dir.c_str(), W_OK) != 0) throw ScenarioError("--json " + file + ": the folder " + dir.string() + " is not writable");
+}
+
+// The thread comparison, round by round, into `res`; returns the steps per measurement.
+std::uint64_t thread_rounds(const BenchOptions& o, const Scenario& s, const DiscState& init, BenchResults& res) {
+  using clock = std::chrono::steady_clock;
+  const double n = double(init.size());
+  // Warm up past the first contacts: the mixture at rest has none.
+  DiscState warm;
+  {
+    Simulation sim = bench_simulation(s, init, 1);
+    run_to(sim, sim.steps(bench_detail::kWarmup));
+    warm = sim.state();
+  }
+  // Calibrate the number of steps from a short single-thread run.
+  std::uint64_t steps;
+  {
+    Simulation sim = bench_simulation(s, warm, 1);
+    const auto t0 = clock::now();
+    run_to(sim, 2000);
+    const double w = std::chrono::duration<double>(clock::now() - t0).count();
+    steps = std::max<std::uint64_t>(2000, std::uint64_t(2000 * o.seconds / w));
+  }
+  std::printf("bench: %s, backend %s, %zu discs, dt = %g s, %llu steps per measurement\n", s.source.c_str(),
+              s.backend.c_str(), init.size(), s.backend_dt(), static_cast<unsigned long long>(steps));
+  // One measurement: particle-steps per second and the final state's hash.
+  auto measure = [&](int threads, double& rate, std::uint64_t& h) {
+    Simulation sim = bench_simulation(s, warm, threads);
+    const auto t0 = clock::now();
+    run_to(sim, steps);
+    const double w = std::chrono::duration<double>(clock::now() - t0).count();
+    h = state_hash(sim.state());
+    rate = double(steps) * n / w;
+    if (!res.profile.count(threads)) res.profile[threads] = sim.backend().profile();
+    return w;
+  };
+  const int tmax = *std::max_element(o.threads.begin(), o.threads.end());
+  const std::vector<int> cores = o.per_core && tmax > 1 ? allowed_cores() : std::vector<int>{};
+  res.cores = cores;
+  // Round by round (a round takes seconds; the machine's speed changes from
+  // minute to minute, so ratios within a round are steadier than ratios of bests).
+  for (int r = 0; r < o.rounds; ++r) {
+    for (int t : o.threads) {
+      double rate;
+      const double w = measure(t, rate, res.hash[t]);
+      res.best[t] = std::max(res.best[t], rate);
+      res.round_rate[t].push_back(rate);
+      std::printf("  round %d  threads %d  %.3g particle-steps/s  %.2f s wall per simulated s  hash %016llx\n",
+                  r + 1, t, rate, w / (double(steps) * s.backend_dt()), static_cast<unsigned long long>(res.hash[t]));
+    }
+    for (int c : cores) {
+      double rate = 0;
+      std::uint64_t h = 0;
+      if (!on_core(c, [&] { measure(1, rate, h); })) continue;
+      res.core_best[c] = std::max(res.core_best[c], rate);
+      std::printf("  round %d  1 thread on core %d  %.3g particle-steps/s\n", r + 1, c, rate);
+    }
+    for (int t : o.threads) {
+      if (t < 2 || std::size_t(t) > cores.size()) continue;
+      const std::uint64_t block = std::max<std::uint64_t>(200, steps / 100);
+      // A copy the guard stops does no more work; the first stop ends the bench after the round.
+      std::mutex stop_mutex;
+      std::optional<Outcome> stop;
+      const double rate = copies_at_once(cores, t, o.seconds, [&] {
+        auto sim = std::make_shared<Simulation>(bench_simulation(s, warm, 1));
+        auto stopped = std::make_shared<bool>(false);
+        return std::function<std::uint64_t()>([sim, stopped, block, n, &stop_mutex, &stop]() -> std::uint64_t {
+          if (*stopped) return 0;
+          const Outcome r = sim->run_until(sim->step() + block);
+          if (r.ok()) return std::uint64_t(double(block) * n);
+          *stopped = true;
+          const std::lock_guard<std::mutex> lock(stop_mutex);
+          if (!stop) stop = r;
+          return 0;
+        });
+      });
+      if (stop) throw Stopped{*stop};
+      res.copies_best[t] = std::max(res.copies_best[t], rate);
+      res.round_copies[t].push_back(rate);
+      std::printf("  round %d  %d independent single-thread copies at once, one per core  %.3g particle-steps/s in all\n",
+                  r + 1, t, rate);
+    }
+  }
+  return steps;
+}
+
+// Every figure of the thread comparison as JSON.
+nlohmann::ordered_json threads_json(const Scenario& s, std::size_t n, std::uint64_t steps, BenchResults& res,
+                                    bool same) {
+  using J = nlohmann::ordered_json;
+  J j;
+  j["scenario"] = s.source;
+  j["backend"] = s.backend;
+  j["discs"] = n;
+  j["dt"] = s.backend_dt();
+  j["steps_per_measurement"] = steps;
+  j["bit_identical"] = same;
+  j["threads"] = J::array();
+  for (const auto& [t, rates] : res.round_rate) {
+    char hash[20];
+    std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(res.hash[t]));
+    J e = {{"threads", t}, {"round_rates", rates}, {"best_rate", res.best[t]}, {"hash", hash}};
+    if (res.round_copies.count(t)) {
+      std::vector<double> share;
+      for (std::size_t k = 0; k < rates.size() && k < res.round_copies[t].size(); ++k)
+        share.push_back(rates[k] / res.round_copies[t][k]);
+      e["copies_round_rates"] = res.round_copies[t];
+      e["copies_best_rate"] = res.copies_best[t];
+      e["share_of_copies_rounds"] = share;
+      e["share_of_copies_median"] = median(share);
+    }
+    J phases = J::array();
+    for (const auto& p : res.profile[t])
+      phases.push_back({{"phase", p.phase}, {"ticks_per_step", p.ticks_per_step}, {"median", p.median},
+                        {"p90", p.p90}, {"p99", p.p99}});
+    e["profile"] = phases;
+    j["threads"].push_back(e);
+  }
+  j["cores"] = J::array();
+  for (const auto& [c, v] : res.core_best) j["cores"].push_back({{"core", c}, {"best_rate", v}});
+  if (res.round_trip_ticks > 0)
+    j["core_round_trip"] = {{"cores", {res.cores[0], res.cores[1]}}, {"ticks", res.round_trip_ticks},
+                            {"ns", res.round_trip_ns}};
+  return j;
+}
 
 }  // namespace
 
 int bench_command(const BenchOptions& o) {
-  using clock = std::chrono::steady_clock;
-  Scenario s;
+  Scenario s, glue;
+  std::vector<Scenario> sizes;
   DiscState init;
   try {
+    // Every part's input is checked before any work starts.
     s = load_scenario(o.scenario, o.overrides);
+    if (!o.json.empty()) check_json_file(o.json);
+    if (o.box2d_glue) glue = bench_detail::glue_scenario(o);
+    if (!o.scale.empty()) sizes = bench_detail::scale_scenarios(o);
     init = build_initial_state(s);
   } catch (const ScenarioError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  const double n = double(init.size());
-  // Runs `sim` to step `to`; a guard stop throws Stopped.
-  auto run_to = [](Simulation& sim, std::uint64_t to) {
-    Outcome r = sim.run_until(to);
-    if (!r.ok()) throw Stopped{std::move(r)};
-  };
   try {
-    // Warm up past the first contacts: the mixture at rest has none.
-    DiscState warm;
-    {
-      Simulation sim = bench_simulation(s, init, 1);
-      run_to(sim, sim.steps(0.2));
-      warm = sim.state();
-    }
-    // Calibrate the number of steps from a short single-thread run.
-    std::uint64_t steps;
-    {
-      Simulation sim = bench_simulation(s, warm, 1);
-      const auto t0 = clock::now();
-      run_to(sim, 2000);
-      const double w = std::chrono::duration<double>(clock::now() - t0).count();
-      steps = std::max<std::uint64_t>(2000, std::uint64_t(2000 * o.seconds / w));
-    }
-    std::printf("bench: %s, backend %s, %zu discs, dt = %g s, %llu steps per measurement\n", s.source.c_str(),
-                s.backend.c_str(), init.size(), s.backend_dt(), static_cast<unsigned long long>(steps));
     BenchResults res;
-    // One measurement: particle-steps per second and the final state's hash.
-    auto measure = [&](int threads, double& rate, std::uint64_t& h) {
-      Simulation sim = bench_simulation(s, warm, threads);
-      const auto t0 = clock::now();
-      run_to(sim, steps);
-      const double w = std::chrono::duration<double>(clock::now() - t0).count();
-      h = state_hash(sim.state());
-      rate = double(steps) * n / w;
-      if (!res.profile.count(threads)) res.profile[threads] = sim.backend().profile();
-      return w;
-    };
-    const int tmax = *std::max_element(o.threads.begin(), o.threads.end());
-    const std::vector<int> cores = o.per_core && tmax > 1 ? allowed_cores() : std::vector<int>{};
-    // Round by round (a round takes seconds; the machine's speed changes from
-    // minute to minute, so ratios within a round are steadier than ratios of bests).
-    for (int r = 0; r < o.rounds; ++r) {
-      for (int t : o.threads) {
-        double rate;
-        const double w = measure(t, rate, res.hash[t]);
-        res.best[t] = std::max(res.best[t], rate);
-        res.round_rate[t].push_back(rate);
-        std::printf("  round %d  threads %d  %.3g particle-steps/s  %.2f s wall per simulated s  hash %016llx\n",
-                    r + 1, t, rate, w / (double(steps) * s.backend_dt()), static_cast<unsigned long long>(res.hash[t]));
-      }
-      for (int c : cores) {
-        double rate = 0;
-        std::uint64_t h = 0;
-        if (!on_core(c, [&] { measure(1, rate, h); })) continue;
-        res.core_best[c] = std::max(res.core_best[c], rate);
-        std::printf("  round %d  1 thread on core %d  %.3g particle-steps/s\n", r + 1, c, rate);
-      }
-      for (int t : o.threads) {
-        if (t < 2 || std::size_t(t) > cores.size()) continue;
-        const std::uint64_t block = std::max<std::uint64_t>(200, steps / 100);
-        // A copy the guard stops does no more work; the first stop ends the bench after the round.
-        std::mutex stop_mutex;
-        std::optional<Outcome> stop;
-        const double rate = copies_at_once(cores, t, o.seconds, [&] {
-          auto sim = std::make_shared<Simulation>(bench_simulation(s, warm, 1));
-          auto stopped = std::make_shared<bool>(false);
-          return std::function<std::uint64_t()>([sim, stopped, block, n, &stop_mutex, &stop]() -> std::uint64_t {
-            if (*stopped) return 0;
-            const Outcome r = sim->run_until(sim->step() + block);
-            if (r.ok()) return std::uint64_t(double(block) * n);
-            *stopped = true;
-            const std::lock_guard<std::mutex> lock(stop_mutex);
-            if (!stop) stop = r;
-            return 0;
-          });
-        });
-        if (stop) throw Stopped{*stop};
-        res.copies_best[t] = std::max(res.copies_best[t], rate);
-        res.round_copies[t].push_back(rate);
-        std::printf("  round %d  %d independent single-thread copies at once, one per core  %.3g particle-steps/s in all\n",
-                    r + 1, t, rate);
-      }
-    }
+    const std::uint64_t steps = thread_rounds(o, s, init, res);
     const bool same = print_summary(o, res);
-    if (cores.size() >= 2) {
-      const auto [ticks, ns] = core_round_trip(cores[0], cores[1]);
+    if (res.cores.size() >= 2) {
+      const auto [ticks, ns] = core_round_trip(res.cores[0], res.cores[1]);
+      res.round_trip_ticks = ticks;
+      res.round_trip_ns = ns;
       if (ticks > 0)
-        std::printf("one cache line from core %d to core %d and back: %.0f ticks (%.0f ns)\n", cores[0], cores[1], ticks, ns);
+        std::printf("one cache line from core %d to core %d and back: %.0f ticks (%.0f ns)\n", res.cores[0],
+                    res.cores[1], ticks, ns);
     }
     std::printf("final states %s across thread counts\n", same ? "bit-identical" : "DIFFER");
+    std::fflush(stdout);
+    nlohmann::ordered_json report;
+    report["versions"] = versions_json();
+    report["bench"] = threads_json(s, init.size(), steps, res, same);
+    if (o.box2d_glue) report["box2d_glue"] = bench_detail::bench_glue(o, glue);
+    std::fflush(stdout);
+    if (!sizes.empty()) report["scale"] = bench_detail::bench_scale(o, sizes);
+    if (!o.json.empty()) write_json_atomically(o.json, report);
     return same ? 0 : 1;
   } catch (const Stopped& e) {
     std::fflush(stdout);
     std::cerr << "error: " << e.outcome.message << "\n";
     return e.outcome.exit_code();
+  } catch (const std::runtime_error& e) {  // the JSON file could not be written
+    std::fflush(stdout);
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
   }
 }
 

@@ -2,13 +2,33 @@
 #include "tests/helpers.hpp"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+#include <unistd.h>
 
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <thread>
 
 namespace trayseg::test {
 namespace {
+
+namespace fs = std::filesystem;
+
+fs::path bench_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("trayseg_bench_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string bench_command_line(const std::string& args) {
+  return std::string(TRAYSEG_BINARY) + " bench " + TRAYSEG_SOURCE_DIR + "/scenarios/stripes.toml " + args +
+         " 2>&1; echo rc=$?";
+}
 
 // The bench on a small tray: threads give the same bits, and the machine's
 // own ceiling (independent single-thread copies, one per core) is measured.
@@ -29,6 +49,99 @@ TEST(BenchCommand, ComparesThreadsWithIndependentCopies) {
   EXPECT_EQ(m[1], m[2]) << log;  // one round: its ratio is the median
   EXPECT_GT(std::stod(m[1]), 0.0) << log;
   EXPECT_NE(log.find("threads 2 against threads 1 of the same round: x"), std::string::npos) << log;
+}
+
+// --scale, --box2d-glue and --json in one run on a small tray: every part
+// is in the JSON file, and its figures agree with each other.
+TEST(BenchCommand, ScaleGlueAndJsonAreConsistent) {
+  const fs::path dir = bench_dir("json");
+  const fs::path file = dir / "bench.json";
+  const std::string log = run_capture(bench_command_line(
+      "--set tray.Lx=10 --set tray.Ly=10 --seconds 0.02 --rounds 2 --threads 1 --no-per-core "
+      "--scale 4,1 --scale-warmup 0.002 --box2d-glue --json " + file.string()));
+  ASSERT_NE(log.find("rc=0"), std::string::npos) << log;
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  const nlohmann::json j = nlohmann::json::parse(text.str());
+  const nlohmann::json& b = j.at("bench");
+  ASSERT_EQ(b.at("threads").size(), 1u);
+  EXPECT_EQ(b.at("threads")[0].at("threads"), 1);
+  EXPECT_EQ(b.at("threads")[0].at("round_rates").size(), 2u);
+  EXPECT_TRUE(b.at("bit_identical").get<bool>());
+
+  // The sizes, smallest first: F = 1 is the bench's own tray, F = 4 has
+  // twice its sides and about four times its discs (each species' count
+  // is rounded on its own).
+  const nlohmann::json& sizes = j.at("scale").at("sizes");
+  ASSERT_EQ(sizes.size(), 2u) << sizes;
+  const nlohmann::json &a = sizes[0], &c = sizes[1];
+  EXPECT_EQ(a.at("factor"), 1.0);
+  EXPECT_EQ(c.at("factor"), 4.0);
+  EXPECT_EQ(a.at("discs"), b.at("discs"));
+  EXPECT_EQ(c.at("Lx"), 2 * a.at("Lx").get<double>());
+  EXPECT_EQ(c.at("Ly"), 2 * a.at("Ly").get<double>());
+  const long na = a.at("discs"), nc = c.at("discs");
+  EXPECT_LE(std::abs(nc - 4 * na), 4) << na << " " << nc;
+  for (const nlohmann::json& z : sizes) {
+    const std::vector<double> rates = z.at("round_rates"), rel = z.at("cost_relative_rounds");
+    ASSERT_EQ(rates.size(), 2u);
+    ASSERT_EQ(rel.size(), 2u);
+    for (double r : rates) EXPECT_GT(r, 0);
+    EXPECT_EQ(z.at("best_rate").get<double>(), *std::max_element(rates.begin(), rates.end()));
+    for (std::size_t k = 0; k < 2; ++k)
+      EXPECT_NEAR(rel[k], a.at("round_rates")[k].get<double>() / rates[k], 1e-12 * rel[k]);
+    EXPECT_NEAR(z.at("cost_relative").get<double>(), 0.5 * (rel[0] + rel[1]), 1e-12);  // the median of two
+    EXPECT_GT(z.at("pack_seconds").get<double>(), 0);
+    // Memory from /proc/self/status: the peak is at least what stays resident.
+    ASSERT_TRUE(z.at("peak_bytes").is_number()) << z;
+    EXPECT_GE(z.at("peak_bytes").get<double>(), z.at("resident_bytes").get<double>());
+    EXPECT_DOUBLE_EQ(z.at("peak_bytes_per_disc").get<double>(), z.at("peak_bytes").get<double>() / z.at("discs").get<double>());
+    EXPECT_FALSE(z.at("profile").empty());
+  }
+  EXPECT_EQ(a.at("cost_relative"), 1.0);
+  EXPECT_EQ(j.at("scale").at("extrapolated").at("discs"), 1e6);
+
+  // The Box2D glue: the same tray, and the overhead split into its two parts.
+  const nlohmann::json& g = j.at("box2d_glue");
+  EXPECT_EQ(g.at("discs"), b.at("discs"));
+  const std::vector<double> ratio = g.at("ratio_rounds"), out = g.at("outside_step_rounds"),
+                            ins = g.at("inside_step_rounds");
+  ASSERT_EQ(ratio.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_GT(ratio[k], 0);
+    EXPECT_NEAR(out[k] + ins[k], ratio[k] - 1, 1e-9);
+  }
+  EXPECT_DOUBLE_EQ(g.at("overhead").get<double>(), g.at("ratio").get<double>() - 1);
+  fs::remove_all(dir);
+}
+
+// Bad values of the new options: exit 2 with a message naming the option,
+// before any work starts (no "bench:" line) and without writing the JSON file.
+TEST(BenchCommand, BadScaleAndJsonOptionsExit2) {
+  const fs::path dir = bench_dir("bad");
+  const std::string file = (dir / "b.json").string();
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"--scale 0", "'0' must be > 0"},
+      {"--scale 1,x", "'x' is not a number"},
+      {"--scale -4", "must be > 0"},
+      {"--scale 4,1,4", "--scale: the factor 4 is given twice"},
+      {"--scale 1 --scale-warmup 0", "must be > 0"},
+      {"--scale 1,4 --set species.big.count=20", "species.big.count' fixes the number of discs"},
+      {"--scale 1,1e12", "--scale 1000000000000:"},
+      {"--json " + (dir / "missing" / "b.json").string(), "does not exist"},
+      {"--json " + dir.string(), "is a folder"},
+  };
+  for (const auto& [args, message] : cases) {
+    const bool json = args.rfind("--json", 0) == 0;
+    const std::string log = run_capture(bench_command_line(json ? args : args + " --json " + file));
+    SCOPED_TRACE(args);
+    EXPECT_NE(log.find("rc=2"), std::string::npos) << log;
+    EXPECT_NE(log.find(message), std::string::npos) << log;
+    EXPECT_EQ(log.find("bench:"), std::string::npos) << log;
+    EXPECT_FALSE(fs::exists(file));
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace

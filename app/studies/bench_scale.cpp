@@ -1,0 +1,307 @@
+// `trayseg bench --scale F1,F2,...` (bench_parts.hpp): the tray's Lx and Ly
+// times sqrt(F) at the same area fractions (F times the discs), on one
+// thread. For each size: particle-steps per second, the cost per
+// particle-step relative to the smallest size (each round's ratio, sizes
+// measured one after another in every round), the memory per disc and the
+// packing time. Memory is read from /proc/self/status: the peak (VmHWM)
+// over the size's packing, backend and warm-up, less the resident memory
+// (VmRSS) just before, with the peak reset first (writing 5 to
+// /proc/self/clear_refs) and freed heap handed back (malloc_trim); the
+// smaller sizes stay resident meanwhile, so the growth is the new size's own.
+#include "app/studies/bench_parts.hpp"
+
+#include "app/setup/initial_state.hpp"
+#include "app/setup/resources.hpp"
+#include "physics/analysis/analysis.hpp"
+
+#include <malloc.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+
+namespace trayseg::bench_detail {
+namespace {
+
+constexpr double kTargetDiscs = 1e6;  // the largest size (discs): extrapolated to if not measured
+
+std::string num(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// Resident memory now and its peak (bytes), from one read of
+// /proc/self/status (so peak >= now); nullopt if unreadable.
+struct Memory {
+  std::optional<double> rss, hwm;
+};
+Memory memory_now() {
+  std::ifstream in("/proc/self/status");
+  std::string line;
+  Memory m;
+  while (std::getline(in, line)) {
+    std::optional<double>* field = line.rfind("VmRSS:", 0) == 0 ? &m.rss : line.rfind("VmHWM:", 0) == 0 ? &m.hwm : nullptr;
+    if (!field) continue;
+    std::istringstream is(line.substr(6));
+    double kb = 0;
+    if (is >> kb) *field = kb * 1024.0;
+  }
+  return m;
+}
+
+// Resets VmHWM to the current resident memory; false if the kernel refuses.
+bool reset_peak() {
+  std::ofstream out("/proc/self/clear_refs");
+  out << "5";
+  out.flush();
+  return bool(out);
+}
+
+// Least-squares slope of log(y) against log(x).
+double log_slope(const std::vector<double>& x, const std::vector<double>& y) {
+  const std::size_t n = x.size();
+  double mx = 0, my = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    mx += std::log(x[i]) / double(n);
+    my += std::log(y[i]) / double(n);
+  }
+  double sxy = 0, sxx = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    sxy += (std::log(x[i]) - mx) * (std::log(y[i]) - my);
+    sxx += (std::log(x[i]) - mx) * (std::log(x[i]) - mx);
+  }
+  return sxx > 0 ? sxy / sxx : 0.0;
+}
+
+// One size of the tray and what was measured on it.
+struct Size {
+  Scenario s;
+  double factor = 1;
+  std::size_t n = 0;
+  double pack_seconds = 0, warm_seconds = 0;
+  std::optional<double> peak_bytes, resident_bytes;  // growth over the scene (bytes)
+  std::optional<Simulation> sim;
+  std::uint64_t warm_steps = 0, steps = 0;           // per measurement (steps)
+  std::vector<Backend::PhaseTime> warm_profile;       // cumulative at the warm-up's end
+  std::vector<double> rates;                          // each round's (particle-steps/s)
+};
+
+// Packs the size, makes its backend and warms it up; memory and times into `z`.
+void set_up(const BenchOptions& o, Size& z) {
+  using clock = std::chrono::steady_clock;
+  malloc_trim(0);
+  const bool reset = reset_peak();
+  const std::optional<double> before = memory_now().rss;
+  {
+    const auto t0 = clock::now();
+    const DiscState init = build_initial_state(z.s);
+    z.pack_seconds = std::chrono::duration<double>(clock::now() - t0).count();
+    z.n = init.size();
+    z.sim.emplace(bench_simulation(z.s, init, 1));
+  }
+  const auto t0 = clock::now();
+  z.warm_steps = z.sim->steps(o.scale_warmup);
+  run_to(*z.sim, z.warm_steps);
+  z.warm_seconds = std::chrono::duration<double>(clock::now() - t0).count();
+  z.warm_profile = z.sim->backend().profile();
+  const Memory after = memory_now();
+  if (reset && before && after.hwm) z.peak_bytes = *after.hwm - *before;
+  if (before && after.rss) z.resident_bytes = *after.rss - *before;
+  // Steps per measurement from the warm-up's speed (a short run if there was none).
+  double per_step = z.warm_steps ? z.warm_seconds / double(z.warm_steps) : 0.0;
+  if (per_step <= 0) {
+    const auto t1 = clock::now();
+    run_to(*z.sim, z.sim->step() + 20);
+    per_step = std::chrono::duration<double>(clock::now() - t1).count() / 20;
+  }
+  z.steps = std::max<std::uint64_t>(20, std::uint64_t(o.seconds / std::max(per_step, 1e-12)));
+}
+
+// The phase ticks per disc and step over the measured rounds only: the
+// profile is cumulative since the backend was made.
+nlohmann::ordered_json round_profile(const Size& z) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::array();
+  const std::vector<Backend::PhaseTime> end = z.sim->backend().profile();
+  const double s1 = double(z.sim->step()), s0 = double(z.warm_steps);
+  if (end.size() != z.warm_profile.size() || s1 <= s0) return out;
+  for (std::size_t k = 0; k < end.size(); ++k) {
+    const double ticks = (end[k].ticks_per_step * s1 - z.warm_profile[k].ticks_per_step * s0) / (s1 - s0);
+    out.push_back({{"phase", end[k].phase}, {"ticks_per_disc_step", ticks / double(z.n)}});
+  }
+  return out;
+}
+
+nlohmann::ordered_json optional_json(const std::optional<double>& v) {
+  return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json();
+}
+
+}  // namespace
+
+std::vector<Scenario> scale_scenarios(const BenchOptions& o) {
+  std::vector<double> f = o.scale;
+  std::sort(f.begin(), f.end());
+  if (std::adjacent_find(f.begin(), f.end()) != f.end())
+    throw ScenarioError("--scale: the factor " + num(*std::adjacent_find(f.begin(), f.end())) +
+                        " is given twice; give each size once");
+  const Scenario base = load_scenario(o.scenario, o.overrides);
+  if (base.init_kind == "file")
+    throw ScenarioError(base.where() + ": key 'init.kind' = \"file\": --scale packs each tray anew; "
+                        "use \"mixed\" or \"layers\"");
+  for (const SpeciesSpec* sp : {&base.big, &base.small})
+    if (sp->count)
+      throw ScenarioError(base.where() + ": key 'species." + std::string(sp == &base.big ? "big" : "small") +
+                          ".count' fixes the number of discs; --scale keeps the area fractions "
+                          "(give species.*.area_fraction instead)");
+  std::vector<Scenario> out;
+  double bytes = 0, available = 0;
+  for (double k : f) {
+    std::vector<std::string> ov = o.overrides;
+    ov.push_back("tray.Lx=" + num(base.Lx * std::sqrt(k)));
+    ov.push_back("tray.Ly=" + num(base.Ly * std::sqrt(k)));
+    try {
+      out.push_back(load_scenario(o.scenario, ov));
+      ResourceOptions ro;
+      ro.threads = 1;
+      ro.runs = false;
+      std::vector<std::string> notes;
+      const ResourceEstimate e = check_resources(out.back(), ro, &notes);
+      for (const std::string& n : notes) std::cerr << "note: --scale " << num(k) << ": " << n << "\n";
+      bytes += e.bytes;
+      available = e.available;
+    } catch (const ScenarioError& e) {
+      throw ScenarioError("--scale " + num(k) + ": " + e.what());
+    }
+  }
+  // Every size stays resident until the end (the rounds alternate them).
+  if (available > 0 && bytes > 0.8 * available)
+    throw ScenarioError("--scale: the sizes together need about " + bytes_text(bytes) + ", more than 80% of the " +
+                        bytes_text(available) + " this machine has free; measure fewer or smaller sizes");
+  return out;
+}
+
+nlohmann::ordered_json bench_scale(const BenchOptions& o, const std::vector<Scenario>& scenarios) {
+  using clock = std::chrono::steady_clock;
+  std::vector<double> f = o.scale;
+  std::sort(f.begin(), f.end());
+  std::vector<Size> sizes(scenarios.size());
+  std::printf("scale: the tray's Lx and Ly times sqrt(F) at the same area fractions, backend %s, 1 thread, "
+              "dt = %g s, %g s warm-up\n",
+              scenarios.front().backend.c_str(), scenarios.front().backend_dt(), o.scale_warmup);
+  for (std::size_t k = 0; k < sizes.size(); ++k) {
+    Size& z = sizes[k];
+    z.s = scenarios[k];
+    z.factor = f[k];
+    set_up(o, z);
+    std::printf("  F %g: tray %.4g x %.4g cm, %zu discs, packed in %.3g s; peak memory +%.3g MB (%.0f B per disc), "
+                "resident +%.3g MB; warm-up %.3g s wall, %llu steps per measurement\n",
+                z.factor, z.s.Lx, z.s.Ly, z.n, z.pack_seconds, z.peak_bytes.value_or(0) / 1e6,
+                z.peak_bytes.value_or(0) / double(z.n), z.resident_bytes.value_or(0) / 1e6, z.warm_seconds,
+                static_cast<unsigned long long>(z.steps));
+    std::fflush(stdout);
+  }
+  for (int r = 0; r < o.rounds; ++r) {
+    for (Size& z : sizes) {
+      const auto t0 = clock::now();
+      run_to(*z.sim, z.sim->step() + z.steps);
+      const double w = std::chrono::duration<double>(clock::now() - t0).count();
+      z.rates.push_back(double(z.steps) * double(z.n) / w);
+    }
+    std::printf("  round %d:", r + 1);
+    for (const Size& z : sizes) std::printf("  %zu discs %.3g", z.n, z.rates.back());
+    std::printf(" particle-steps/s\n");
+    std::fflush(stdout);
+  }
+  // The summary: each size against the smallest, round by round.
+  nlohmann::ordered_json j;
+  j["backend"] = scenarios.front().backend;
+  j["threads"] = 1;
+  j["dt"] = scenarios.front().backend_dt();
+  j["warmup_seconds"] = o.scale_warmup;
+  j["memory_source"] =
+      "peak_bytes: VmHWM after the size's packing, backend and warm-up minus VmRSS before them "
+      "(/proc/self/status; VmHWM reset by writing 5 to /proc/self/clear_refs, after malloc_trim(0)); "
+      "resident_bytes: VmRSS after minus before";
+  j["sizes"] = nlohmann::ordered_json::array();
+  const Size& z0 = sizes.front();
+  const double best0 = *std::max_element(z0.rates.begin(), z0.rates.end());
+  std::vector<double> discs, cost, pack;
+  std::printf("scale summary (cost per particle-step relative to %zu discs: each round's ratio, median; "
+              "best rates' ratio):\n",
+              z0.n);
+  for (const Size& z : sizes) {
+    std::vector<double> rel;
+    for (std::size_t r = 0; r < z.rates.size(); ++r) rel.push_back(z0.rates[r] / z.rates[r]);
+    const double best = *std::max_element(z.rates.begin(), z.rates.end());
+    const double med = median(rel);
+    discs.push_back(double(z.n));
+    cost.push_back(med);
+    pack.push_back(std::max(z.pack_seconds, 1e-9));
+    std::printf("  %8zu discs  best %.3g particle-steps/s  cost x%.3f (median; x%.3f of bests)  "
+                "%.0f B per disc peak, %.0f resident  packed in %.3g s\n",
+                z.n, best, med, best0 / best, z.peak_bytes.value_or(0) / double(z.n),
+                z.resident_bytes.value_or(0) / double(z.n), z.pack_seconds);
+    nlohmann::ordered_json e;
+    e["factor"] = z.factor;
+    e["Lx"] = z.s.Lx;
+    e["Ly"] = z.s.Ly;
+    e["discs"] = z.n;
+    e["pack_seconds"] = z.pack_seconds;
+    e["warmup_wall_seconds"] = z.warm_seconds;
+    e["steps_per_measurement"] = z.steps;
+    e["round_rates"] = z.rates;
+    e["best_rate"] = best;
+    e["cost_relative_rounds"] = rel;
+    e["cost_relative"] = med;
+    e["cost_relative_of_bests"] = best0 / best;
+    e["peak_bytes"] = optional_json(z.peak_bytes);
+    e["peak_bytes_per_disc"] = z.peak_bytes ? nlohmann::ordered_json(*z.peak_bytes / double(z.n)) : nullptr;
+    e["resident_bytes"] = optional_json(z.resident_bytes);
+    e["resident_bytes_per_disc"] =
+        z.resident_bytes ? nlohmann::ordered_json(*z.resident_bytes / double(z.n)) : nullptr;
+    e["profile"] = round_profile(z);
+    j["sizes"].push_back(e);
+  }
+  if (sizes.size() >= 2) {
+    // Exponents over all sizes, and between the two largest (the local one
+    // the extrapolation uses: packing grows faster on larger trays).
+    const std::size_t m = sizes.size();
+    const std::vector<double> d2(discs.end() - 2, discs.end()), c2(cost.end() - 2, cost.end()),
+        p2(pack.end() - 2, pack.end());
+    const double ce = log_slope(discs, cost), pe = log_slope(discs, pack);
+    const double ce2 = log_slope(d2, c2), pe2 = log_slope(d2, p2);
+    j["cost_exponent"] = ce;
+    j["cost_exponent_largest_two"] = ce2;
+    j["pack_exponent"] = pe;
+    j["pack_exponent_largest_two"] = pe2;
+    std::printf("  exponents (log-log slopes against discs; all sizes / the two largest): cost per particle-step "
+                "%.3f / %.3f, packing time %.3f / %.3f\n",
+                ce, ce2, pe, pe2);
+    if (discs[m - 1] < kTargetDiscs) {
+      const double ratio = kTargetDiscs / discs[m - 1];
+      const double pack_x = pack[m - 1] * std::pow(ratio, pe2), cost_x = cost[m - 1] * std::pow(ratio, ce2);
+      j["extrapolated"] = {{"discs", kTargetDiscs},
+                           {"from", "the largest size measured, with the exponents between the two largest"},
+                           {"pack_seconds", pack_x},
+                           {"cost_relative", cost_x}};
+      std::printf("  extrapolated to %.0f discs (not measured: from %zu discs with the two largest sizes' "
+                  "exponents): packing %.3g s, cost x%.3f\n",
+                  kTargetDiscs, sizes.back().n, pack_x, cost_x);
+    }
+    double worst = 0;
+    for (double c : cost) worst = std::max(worst, std::abs(c - 1));
+    j["cost_worst_deviation"] = worst;
+    std::printf("  cost per particle-step within %.0f%% of the smallest size's over the sizes measured "
+                "(target: flat within +-20%% from 1e3 to 1e6 discs)\n",
+                100 * worst);
+  }
+  return j;
+}
+
+}  // namespace trayseg::bench_detail
