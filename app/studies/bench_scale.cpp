@@ -15,6 +15,7 @@
 #include "physics/analysis/analysis.hpp"
 
 #include <malloc.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -64,6 +65,14 @@ bool reset_peak() {
   return bool(out);
 }
 
+// CPU time of the calling thread (s): on this shared host a thread is often
+// off its core, and the wall time then counts the others' work.
+double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
 // Least-squares slope of log(y) against log(x).
 double log_slope(const std::vector<double>& x, const std::vector<double>& y) {
   const std::size_t n = x.size();
@@ -85,12 +94,12 @@ struct Size {
   Scenario s;
   double factor = 1;
   std::size_t n = 0;
-  double pack_seconds = 0, warm_seconds = 0;
+  double pack_seconds = 0, pack_cpu_seconds = 0, warm_seconds = 0;  // wall, the thread's CPU (s)
   std::optional<double> peak_bytes, resident_bytes;  // growth over the scene (bytes)
   std::optional<Simulation> sim;
   std::uint64_t warm_steps = 0, steps = 0;           // per measurement (steps)
   std::vector<Backend::PhaseTime> warm_profile;       // cumulative at the warm-up's end
-  std::vector<double> rates;                          // each round's (particle-steps/s)
+  std::vector<double> rates, cpu_rates;               // each round's, per wall and per CPU second (particle-steps/s)
 };
 
 // Packs the size, makes its backend and warms it up; memory and times into `z`.
@@ -101,7 +110,9 @@ void set_up(const BenchOptions& o, Size& z) {
   const std::optional<double> before = memory_now().rss;
   {
     const auto t0 = clock::now();
+    const double c0 = thread_cpu_seconds();
     const DiscState init = build_initial_state(z.s);
+    z.pack_cpu_seconds = thread_cpu_seconds() - c0;
     z.pack_seconds = std::chrono::duration<double>(clock::now() - t0).count();
     z.n = init.size();
     z.sim.emplace(bench_simulation(z.s, init, 1));
@@ -140,6 +151,93 @@ nlohmann::ordered_json round_profile(const Size& z) {
 
 nlohmann::ordered_json optional_json(const std::optional<double>& v) {
   return v ? nlohmann::ordered_json(*v) : nlohmann::ordered_json();
+}
+
+// Each round's ratio of the smallest size's rate to this one's (its cost
+// per particle-step relative to the smallest), and their median.
+std::vector<double> relative(const std::vector<double>& rates0, const std::vector<double>& rates) {
+  std::vector<double> rel;
+  for (std::size_t r = 0; r < rates.size(); ++r) rel.push_back(rates0[r] / rates[r]);
+  return rel;
+}
+
+// One size's line of the summary, and its JSON entry.
+nlohmann::ordered_json size_json(const Size& z, const Size& z0) {
+  const std::vector<double> rel = relative(z0.rates, z.rates), rel_cpu = relative(z0.cpu_rates, z.cpu_rates);
+  const double best = *std::max_element(z.rates.begin(), z.rates.end());
+  const double best0 = *std::max_element(z0.rates.begin(), z0.rates.end());
+  std::printf("  %8zu discs  best %.3g particle-steps/s  cost x%.3f (per CPU s x%.3f; bests x%.3f)  "
+              "%.0f B per disc peak, %.0f resident  packed in %.3g s (CPU %.3g s)\n",
+              z.n, best, median(rel), median(rel_cpu), best0 / best, z.peak_bytes.value_or(0) / double(z.n),
+              z.resident_bytes.value_or(0) / double(z.n), z.pack_seconds, z.pack_cpu_seconds);
+  nlohmann::ordered_json e;
+  e["factor"] = z.factor;
+  e["Lx"] = z.s.Lx;
+  e["Ly"] = z.s.Ly;
+  e["discs"] = z.n;
+  e["pack_seconds"] = z.pack_seconds;
+  e["pack_cpu_seconds"] = z.pack_cpu_seconds;
+  e["warmup_wall_seconds"] = z.warm_seconds;
+  e["steps_per_measurement"] = z.steps;
+  e["round_rates"] = z.rates;
+  e["round_cpu_rates"] = z.cpu_rates;
+  e["best_rate"] = best;
+  e["cost_relative_rounds"] = rel;
+  e["cost_relative"] = median(rel);
+  e["cost_relative_cpu_rounds"] = rel_cpu;
+  e["cost_relative_cpu"] = median(rel_cpu);
+  e["cost_relative_of_bests"] = best0 / best;
+  e["peak_bytes"] = optional_json(z.peak_bytes);
+  e["peak_bytes_per_disc"] = z.peak_bytes ? nlohmann::ordered_json(*z.peak_bytes / double(z.n)) : nullptr;
+  e["resident_bytes"] = optional_json(z.resident_bytes);
+  e["resident_bytes_per_disc"] = z.resident_bytes ? nlohmann::ordered_json(*z.resident_bytes / double(z.n)) : nullptr;
+  e["profile"] = round_profile(z);
+  return e;
+}
+
+// Log-log exponents against the disc count, over all sizes and between the
+// two largest (the local one the extrapolation uses: packing grows faster
+// on larger trays), the extrapolation to kTargetDiscs if not measured, and
+// the worst deviation from the smallest size's cost. Into `j`, and printed.
+void fits(const std::vector<Size>& sizes, nlohmann::ordered_json& j) {
+  std::vector<double> discs, cost, cost_cpu, pack;
+  for (const nlohmann::ordered_json& e : j["sizes"]) {
+    discs.push_back(e["discs"].get<double>());
+    cost.push_back(e["cost_relative"].get<double>());
+    cost_cpu.push_back(e["cost_relative_cpu"].get<double>());
+    pack.push_back(std::max(e["pack_cpu_seconds"].get<double>(), 1e-9));
+  }
+  auto last_two = [](const std::vector<double>& v) { return std::vector<double>(v.end() - 2, v.end()); };
+  const double ce = log_slope(discs, cost), ce2 = log_slope(last_two(discs), last_two(cost));
+  const double cc = log_slope(discs, cost_cpu), cc2 = log_slope(last_two(discs), last_two(cost_cpu));
+  const double pe = log_slope(discs, pack), pe2 = log_slope(last_two(discs), last_two(pack));
+  j["cost_exponent"] = ce;
+  j["cost_exponent_largest_two"] = ce2;
+  j["cost_cpu_exponent"] = cc;
+  j["cost_cpu_exponent_largest_two"] = cc2;
+  j["pack_cpu_exponent"] = pe;
+  j["pack_cpu_exponent_largest_two"] = pe2;
+  std::printf("  exponents (log-log slopes against discs; all sizes / the two largest): cost per particle-step "
+              "%.3f / %.3f (per CPU s %.3f / %.3f), packing CPU time %.3f / %.3f\n",
+              ce, ce2, cc, cc2, pe, pe2);
+  const std::size_t m = discs.size();
+  if (discs[m - 1] < kTargetDiscs) {
+    const double ratio = kTargetDiscs / discs[m - 1];
+    const double pack_x = pack[m - 1] * std::pow(ratio, pe2), cost_x = cost[m - 1] * std::pow(ratio, ce2);
+    j["extrapolated"] = {{"discs", kTargetDiscs},
+                         {"from", "the largest size measured, with the exponents between the two largest"},
+                         {"pack_cpu_seconds", pack_x},
+                         {"cost_relative", cost_x}};
+    std::printf("  extrapolated to %.0f discs (not measured: from %zu discs with the two largest sizes' "
+                "exponents): packing %.3g CPU s, cost x%.3f\n",
+                kTargetDiscs, sizes.back().n, pack_x, cost_x);
+  }
+  double worst = 0;
+  for (double c : cost) worst = std::max(worst, std::abs(c - 1));
+  j["cost_worst_deviation"] = worst;
+  std::printf("  cost per particle-step within %.0f%% of the smallest size's over the sizes measured "
+              "(target: flat within +-20%% from 1e3 to 1e6 discs)\n",
+              100 * worst);
 }
 
 }  // namespace
@@ -209,12 +307,15 @@ nlohmann::ordered_json bench_scale(const BenchOptions& o, const std::vector<Scen
   for (int r = 0; r < o.rounds; ++r) {
     for (Size& z : sizes) {
       const auto t0 = clock::now();
+      const double c0 = thread_cpu_seconds();
       run_to(*z.sim, z.sim->step() + z.steps);
+      const double c = thread_cpu_seconds() - c0;
       const double w = std::chrono::duration<double>(clock::now() - t0).count();
       z.rates.push_back(double(z.steps) * double(z.n) / w);
+      z.cpu_rates.push_back(double(z.steps) * double(z.n) / c);
     }
     std::printf("  round %d:", r + 1);
-    for (const Size& z : sizes) std::printf("  %zu discs %.3g", z.n, z.rates.back());
+    for (const Size& z : sizes) std::printf("  %zu discs %.3g (per CPU s %.3g)", z.n, z.rates.back(), z.cpu_rates.back());
     std::printf(" particle-steps/s\n");
     std::fflush(stdout);
   }
@@ -228,79 +329,13 @@ nlohmann::ordered_json bench_scale(const BenchOptions& o, const std::vector<Scen
       "peak_bytes: VmHWM after the size's packing, backend and warm-up minus VmRSS before them "
       "(/proc/self/status; VmHWM reset by writing 5 to /proc/self/clear_refs, after malloc_trim(0)); "
       "resident_bytes: VmRSS after minus before";
+  j["cpu_source"] = "CLOCK_THREAD_CPUTIME_ID of the thread that packs and steps (one thread)";
   j["sizes"] = nlohmann::ordered_json::array();
-  const Size& z0 = sizes.front();
-  const double best0 = *std::max_element(z0.rates.begin(), z0.rates.end());
-  std::vector<double> discs, cost, pack;
-  std::printf("scale summary (cost per particle-step relative to %zu discs: each round's ratio, median; "
-              "best rates' ratio):\n",
-              z0.n);
-  for (const Size& z : sizes) {
-    std::vector<double> rel;
-    for (std::size_t r = 0; r < z.rates.size(); ++r) rel.push_back(z0.rates[r] / z.rates[r]);
-    const double best = *std::max_element(z.rates.begin(), z.rates.end());
-    const double med = median(rel);
-    discs.push_back(double(z.n));
-    cost.push_back(med);
-    pack.push_back(std::max(z.pack_seconds, 1e-9));
-    std::printf("  %8zu discs  best %.3g particle-steps/s  cost x%.3f (median; x%.3f of bests)  "
-                "%.0f B per disc peak, %.0f resident  packed in %.3g s\n",
-                z.n, best, med, best0 / best, z.peak_bytes.value_or(0) / double(z.n),
-                z.resident_bytes.value_or(0) / double(z.n), z.pack_seconds);
-    nlohmann::ordered_json e;
-    e["factor"] = z.factor;
-    e["Lx"] = z.s.Lx;
-    e["Ly"] = z.s.Ly;
-    e["discs"] = z.n;
-    e["pack_seconds"] = z.pack_seconds;
-    e["warmup_wall_seconds"] = z.warm_seconds;
-    e["steps_per_measurement"] = z.steps;
-    e["round_rates"] = z.rates;
-    e["best_rate"] = best;
-    e["cost_relative_rounds"] = rel;
-    e["cost_relative"] = med;
-    e["cost_relative_of_bests"] = best0 / best;
-    e["peak_bytes"] = optional_json(z.peak_bytes);
-    e["peak_bytes_per_disc"] = z.peak_bytes ? nlohmann::ordered_json(*z.peak_bytes / double(z.n)) : nullptr;
-    e["resident_bytes"] = optional_json(z.resident_bytes);
-    e["resident_bytes_per_disc"] =
-        z.resident_bytes ? nlohmann::ordered_json(*z.resident_bytes / double(z.n)) : nullptr;
-    e["profile"] = round_profile(z);
-    j["sizes"].push_back(e);
-  }
-  if (sizes.size() >= 2) {
-    // Exponents over all sizes, and between the two largest (the local one
-    // the extrapolation uses: packing grows faster on larger trays).
-    const std::size_t m = sizes.size();
-    const std::vector<double> d2(discs.end() - 2, discs.end()), c2(cost.end() - 2, cost.end()),
-        p2(pack.end() - 2, pack.end());
-    const double ce = log_slope(discs, cost), pe = log_slope(discs, pack);
-    const double ce2 = log_slope(d2, c2), pe2 = log_slope(d2, p2);
-    j["cost_exponent"] = ce;
-    j["cost_exponent_largest_two"] = ce2;
-    j["pack_exponent"] = pe;
-    j["pack_exponent_largest_two"] = pe2;
-    std::printf("  exponents (log-log slopes against discs; all sizes / the two largest): cost per particle-step "
-                "%.3f / %.3f, packing time %.3f / %.3f\n",
-                ce, ce2, pe, pe2);
-    if (discs[m - 1] < kTargetDiscs) {
-      const double ratio = kTargetDiscs / discs[m - 1];
-      const double pack_x = pack[m - 1] * std::pow(ratio, pe2), cost_x = cost[m - 1] * std::pow(ratio, ce2);
-      j["extrapolated"] = {{"discs", kTargetDiscs},
-                           {"from", "the largest size measured, with the exponents between the two largest"},
-                           {"pack_seconds", pack_x},
-                           {"cost_relative", cost_x}};
-      std::printf("  extrapolated to %.0f discs (not measured: from %zu discs with the two largest sizes' "
-                  "exponents): packing %.3g s, cost x%.3f\n",
-                  kTargetDiscs, sizes.back().n, pack_x, cost_x);
-    }
-    double worst = 0;
-    for (double c : cost) worst = std::max(worst, std::abs(c - 1));
-    j["cost_worst_deviation"] = worst;
-    std::printf("  cost per particle-step within %.0f%% of the smallest size's over the sizes measured "
-                "(target: flat within +-20%% from 1e3 to 1e6 discs)\n",
-                100 * worst);
-  }
+  std::printf("scale summary (cost per particle-step relative to %zu discs: the median of each round's ratio, "
+              "per wall and per CPU second):\n",
+              sizes.front().n);
+  for (const Size& z : sizes) j["sizes"].push_back(size_json(z, sizes.front()));
+  if (sizes.size() >= 2) fits(sizes, j);
   return j;
 }
 

@@ -92,7 +92,14 @@ TEST(BenchCommand, ScaleGlueAndJsonAreConsistent) {
     for (std::size_t k = 0; k < 2; ++k)
       EXPECT_NEAR(rel[k], a.at("round_rates")[k].get<double>() / rates[k], 1e-12 * rel[k]);
     EXPECT_NEAR(z.at("cost_relative").get<double>(), 0.5 * (rel[0] + rel[1]), 1e-12);  // the median of two
+    const std::vector<double> cpu = z.at("round_cpu_rates"), rel_cpu = z.at("cost_relative_cpu_rounds");
+    ASSERT_EQ(rel_cpu.size(), 2u);
+    for (std::size_t k = 0; k < 2; ++k) {
+      EXPECT_GE(cpu[k], rates[k] * (1 - 1e-3));  // a thread's CPU time is at most the wall time (clock granularity aside)
+      EXPECT_NEAR(rel_cpu[k], a.at("round_cpu_rates")[k].get<double>() / cpu[k], 1e-12 * rel_cpu[k]);
+    }
     EXPECT_GT(z.at("pack_seconds").get<double>(), 0);
+    EXPECT_GT(z.at("pack_cpu_seconds").get<double>(), 0);
     // Memory from /proc/self/status: the peak is at least what stays resident.
     ASSERT_TRUE(z.at("peak_bytes").is_number()) << z;
     EXPECT_GE(z.at("peak_bytes").get<double>(), z.at("resident_bytes").get<double>());
@@ -100,6 +107,7 @@ TEST(BenchCommand, ScaleGlueAndJsonAreConsistent) {
     EXPECT_FALSE(z.at("profile").empty());
   }
   EXPECT_EQ(a.at("cost_relative"), 1.0);
+  EXPECT_EQ(a.at("cost_relative_cpu"), 1.0);
   EXPECT_EQ(j.at("scale").at("extrapolated").at("discs"), 1e6);
 
   // The Box2D glue: the same tray, and the overhead split into its two parts.
