@@ -25,6 +25,7 @@ endif()
 # Every dependency comes from Debian (see .ci/setup).
 find_package(Threads REQUIRED)
 find_package(box2d REQUIRED)
+find_package(hwy REQUIRED)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 find_package(CLI11 REQUIRED)

@@ -12,6 +12,7 @@ add_library(trayseg_physics STATIC
   box2d/box2d_checkpoint.cpp
   box2d/box2d_diagnostics.cpp
   box2d/box2d_step.cpp
+  reference/first_half_lanes.cpp
   reference/neighbor_list.cpp
   reference/reference_backend.cpp
   reference/reference_lists.cpp
@@ -23,3 +24,7 @@ add_library(trayseg_physics STATIC
 )
 target_include_directories(trayseg_physics PUBLIC ${PROJECT_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
 target_link_libraries(trayseg_physics PUBLIC Threads::Threads box2d::box2d)
+# The SIMD first half of the reference step: the scalar loop's bits on every
+# instruction set, so no fused multiply-add (first_half_lanes.hpp).
+set_source_files_properties(reference/first_half_lanes.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+target_link_libraries(trayseg_physics PUBLIC hwy::hwy)

@@ -8,6 +8,7 @@ add_executable(trayseg_tests
   physics/reference/test_periodic.cpp
   physics/reference/test_diagnostics.cpp
   physics/reference/test_determinism.cpp
+  physics/reference/test_first_half_lanes.cpp
   # physics/box2d
   physics/box2d/test_box2d.cpp
   physics/box2d/test_box2d_checkpoint.cpp

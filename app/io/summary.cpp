@@ -1,5 +1,7 @@
 #include "app/io/summary.hpp"
 
+#include "physics/reference/first_half_lanes.hpp"
+
 #include <CLI/Version.hpp>
 #include <Eigen/Core>
 #include <box2d/b2_common.h>
@@ -27,6 +29,7 @@ std::vector<std::pair<std::string, std::string>> library_versions() {
       {"nlohmann_json", v3(NLOHMANN_JSON_VERSION_MAJOR, NLOHMANN_JSON_VERSION_MINOR,
                            NLOHMANN_JSON_VERSION_PATCH)},
       {"random123", "Philox4x32-10 (librandom123-dev)"},
+      {"highway", simd_library()},
       {"compiler", __VERSION__},
   };
 }

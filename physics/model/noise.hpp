@@ -66,6 +66,9 @@ class CounterRng {
     return {g.x, g.y};
   }
 
+  // The Philox key: the seed's low and high words.
+  const r123::Philox4x32::key_type& key() const { return key_; }
+
   // Two uniforms in (0, 1].
   Pair2 uniform01(std::uint64_t counter, std::uint32_t index, NoiseStream stream) const {
     const auto r = raw(counter, index, stream);

@@ -97,6 +97,13 @@ class TrayBath {
     }
   }
 
+  // The update's constants, for a vectorised copy of apply()
+  // (physics/reference/first_half_lanes.hpp).
+  double decay(int species) const { return decay_[species]; }      // e^{-dt/tau} (1)
+  double sigma_v(int species) const { return sigma_v_[species]; }  // velocity kick per unit variate (cm/s)
+  NoiseDistribution distribution() const { return dist_; }
+  const CounterRng& rng() const { return rng_; }
+
   const TrayDrive& drive() const { return drive_; }
   double dt() const { return dt_; }
   bool noise_on() const { return noise_on_; }

@@ -20,6 +20,7 @@
 
 #include "physics/model/contact_law.hpp"
 #include "physics/model/geometry.hpp"
+#include "physics/reference/first_half_lanes.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -183,6 +184,29 @@ double ReferenceBackend::first_half(std::size_t lo, std::size_t hi, std::uint64_
                                     View out) {
   const double hdt = 0.5 * m_.dt;
   const TrayBath::StepCoefficients k = bath_.coefficients(step);
+  if (!bath_.noise_on() || bath_.distribution() == NoiseDistribution::Uniform) {
+    // The same operations in SIMD lanes, with the same bits.
+    FirstHalfLanes a;
+    a.lo = lo; a.hi = hi;
+    a.x = in.x; a.y = in.y; a.vx = in.vx; a.vy = in.vy;
+    a.x_out = out.x; a.y_out = out.y; a.vx_out = out.vx; a.vy_out = out.vy;
+    a.fx = fx_.data(); a.fy = fy_.data(); a.x0 = x0_.data(); a.y0 = y0_.data();
+    a.species = species_.data(); a.fixed = fixed_.data(); a.id = id_.data();
+    a.hdt = hdt;
+    a.pending = pending;
+    for (int sp = 0; sp < kSpeciesCount; ++sp) {
+      a.inv_mass[sp] = inv_mass_[sp];
+      a.decay[sp] = bath_.decay(sp);
+      a.sigma_v[sp] = bath_.sigma_v(sp);
+      a.u_begin[sp] = k.u_begin[sp];
+      a.u_end[sp] = k.u_end[sp];
+    }
+    a.noise = bath_.noise_on();
+    a.key[0] = bath_.rng().key().v[0];
+    a.key[1] = bath_.rng().key().v[1];
+    a.step = step;
+    return first_half_lanes(a);
+  }
   double dmax = 0;
   for (std::size_t i = lo; i < hi; ++i) {
     if (fixed_[i]) {

@@ -25,7 +25,10 @@ target_compile_options(trayseg_fuzz_lib PUBLIC ${fuzz_flags})
 target_compile_definitions(trayseg_fuzz_lib PRIVATE TRAYSEG_VERSION="${PROJECT_VERSION}")
 target_include_directories(trayseg_fuzz_lib PUBLIC
   ${PROJECT_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
-target_link_libraries(trayseg_fuzz_lib PUBLIC tomlplusplus::tomlplusplus box2d::box2d Threads::Threads)
+target_link_libraries(trayseg_fuzz_lib PUBLIC tomlplusplus::tomlplusplus box2d::box2d hwy::hwy Threads::Threads)
+# As in physics/CMakeLists.txt: the SIMD step has no fused multiply-add.
+set_source_files_properties(${PROJECT_SOURCE_DIR}/physics/reference/first_half_lanes.cpp
+                            PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
 target_link_options(trayseg_fuzz_lib PUBLIC -fsanitize=address,undefined)
 
 foreach(t scenario dump checkpoint)
