@@ -43,6 +43,7 @@ add_library(trayseg_app STATIC
   studies/analyze_output.cpp
   studies/bench.cpp
   studies/bench_glue.cpp
+  studies/bench_lammps.cpp
   studies/bench_scale.cpp
   studies/compare.cpp
   studies/compare_lanes.cpp

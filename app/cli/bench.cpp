@@ -28,6 +28,9 @@ Subcommand add_bench(CLI::App& app) {
   c->add_flag("--box2d-glue", o->box2d_glue,
               "also the Box2D backend's own work (drag, noise, seam) against bare b2World::Steps of the same bodies");
   c->add_option("--json", o->json, "write every figure to this JSON file");
+  c->add_flag("--lammps", o->lammps,
+              "also Debian's LAMMPS (lmp, or $TRAYSEG_LMP) on the same scene from the same state, one process "
+              "alternated with one reference thread on the same core, round by round");
   return {c, [o] { return bench_command(*o); }};
 }
 

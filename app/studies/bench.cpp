@@ -2,6 +2,7 @@
 
 #include "app/io/summary.hpp"
 #include "app/studies/bench_parts.hpp"
+#include "app/studies/lammps_peer.hpp"
 #include "physics/analysis/analysis.hpp"
 
 #include "app/setup/initial_state.hpp"
@@ -45,13 +46,6 @@ void run_to(Simulation& sim, std::uint64_t to) {
   if (!r.ok()) throw Stopped{std::move(r)};
 }
 
-}  // namespace bench_detail
-
-namespace {
-using bench_detail::bench_simulation;
-using bench_detail::run_to;
-using bench_detail::Stopped;
-
 // The cores this process may run on.
 std::vector<int> allowed_cores() {
   cpu_set_t set;
@@ -64,7 +58,6 @@ std::vector<int> allowed_cores() {
 }
 
 // Runs f with the calling thread pinned to one core, then restores its mask
-// (before any OpenMP team exists that could inherit the pinned one).
 // Returns false if the core cannot be pinned.
 bool on_core(int core, const std::function<void()>& f) {
   cpu_set_t old, one;
@@ -76,6 +69,15 @@ bool on_core(int core, const std::function<void()>& f) {
   pthread_setaffinity_np(pthread_self(), sizeof old, &old);
   return true;
 }
+
+}  // namespace bench_detail
+
+namespace {
+using bench_detail::allowed_cores;
+using bench_detail::on_core;
+using bench_detail::bench_simulation;
+using bench_detail::run_to;
+using bench_detail::Stopped;
 
 // What one cache line costs to go from core a to core b and back: two
 // threads pinned to a and b pass a counter back and forth through two
@@ -372,6 +374,7 @@ nlohmann::ordered_json threads_json(const Scenario& s, std::size_t n, std::uint6
 int bench_command(const BenchOptions& o) {
   Scenario s, glue;
   std::vector<Scenario> sizes;
+  std::string lmp;  // --lammps: the binary
   DiscState init;
   try {
     // Every part's input is checked before any work starts.
@@ -379,6 +382,15 @@ int bench_command(const BenchOptions& o) {
     if (!o.json.empty()) check_json_file(o.json);
     if (o.box2d_glue) glue = bench_detail::glue_scenario(o);
     if (!o.scale.empty()) sizes = bench_detail::scale_scenarios(o);
+    if (o.lammps) {
+      lmp = accuracy::find_lammps();
+      if (lmp.empty())
+        throw ScenarioError("--lammps: no LAMMPS binary: `lmp` is not on PATH and TRAYSEG_LMP is not set "
+                            "(Debian: apt-get install lammps)");
+      if (s.backend != "reference")
+        throw ScenarioError("--lammps: the scenario's run.backend is \"" + s.backend +
+                            "\"; LAMMPS is compared with the reference backend");
+    }
     init = build_initial_state(s);
   } catch (const ScenarioError& e) {
     std::cerr << "error: " << e.what() << "\n";
@@ -404,6 +416,8 @@ int bench_command(const BenchOptions& o) {
     if (o.box2d_glue) report["box2d_glue"] = bench_detail::bench_glue(o, glue);
     std::fflush(stdout);
     if (!sizes.empty()) report["scale"] = bench_detail::bench_scale(o, sizes);
+    std::fflush(stdout);
+    if (!lmp.empty()) report["lammps"] = bench_detail::bench_lammps(o, s, init, lmp);
     if (!o.json.empty()) write_json_atomically(o.json, report);
     return same ? 0 : 1;
   } catch (const Stopped& e) {

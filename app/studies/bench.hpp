@@ -27,6 +27,7 @@ struct BenchOptions {
   double scale_warmup = 0.2;  // simulated time before the sizes are measured (s)
   bool box2d_glue = false;    // (bool) also the Box2D backend's own work against bare b2World::Steps
   std::string json;           // file for every figure as JSON (path); empty: none
+  bool lammps = false;        // (bool) also Debian's LAMMPS on the same scene, alternated on one core
 };
 
 int bench_command(const BenchOptions& o);

@@ -4,6 +4,8 @@
 //                    packing time as the tray grows at the same area fractions
 //   bench_glue.cpp   --box2d-glue: the Box2D backend's own work around
 //                    b2World::Step against bare Steps of the same bodies
+//   bench_lammps.cpp --lammps: Debian's LAMMPS on the bench scene against
+//                    one thread of the reference, alternated on one core
 #pragma once
 
 #include "app/driver/simulation.hpp"
@@ -13,6 +15,8 @@
 #include <nlohmann/json.hpp>
 
 #include <cstdint>
+#include <functional>
+#include <string>
 #include <vector>
 
 namespace trayseg::bench_detail {
@@ -27,7 +31,12 @@ struct Stopped {
 Simulation bench_simulation(const Scenario& s, const DiscState& init, int threads);
 // Runs `sim` to step `to`; a guard stop throws Stopped.
 void run_to(Simulation& sim, std::uint64_t to);
-constexpr double kWarmup = 0.2;  // simulated time before any measurement: past the first contacts (s)
+constexpr double kWarmup = 0.2;
+// The cores this process may run on.
+std::vector<int> allowed_cores();
+// Runs f with the calling thread (and so any process it starts) pinned to
+// one core, then restores its mask. Returns false if the core cannot be pinned.
+bool on_core(int core, const std::function<void()>& f);  // simulated time before any measurement: past the first contacts (s)
 
 // The scenarios of --scale, one per factor in ascending order, each loaded
 // and checked against this machine's memory before any work starts.
@@ -42,5 +51,12 @@ Scenario glue_scenario(const BenchOptions& o);
 // Times the full Box2D step against bare Steps from the same state, prints
 // the ratio and returns the JSON object "box2d_glue". Throws Stopped.
 nlohmann::ordered_json bench_glue(const BenchOptions& o, const Scenario& s);
+
+// Rounds of one reference thread and one LAMMPS process (`lmp`) on the
+// bench scene from the same warmed-up state, alternated on one core;
+// prints each round's rates and their ratio, returns the JSON object
+// "lammps". Throws Stopped, or std::runtime_error if lmp fails.
+nlohmann::ordered_json bench_lammps(const BenchOptions& o, const Scenario& s, const DiscState& init,
+                                    const std::string& lmp);
 
 }  // namespace trayseg::bench_detail

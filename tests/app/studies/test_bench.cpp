@@ -152,5 +152,48 @@ TEST(BenchCommand, BadScaleAndJsonOptionsExit2) {
   fs::remove_all(dir);
 }
 
+// --lammps: rounds of one reference thread and one LAMMPS process, each
+// round's ratio is the two rates' quotient, and the median is recorded.
+TEST(BenchCommand, LammpsRoundsAreRecordedWithTheirRatio) {
+  if (run_capture("command -v lmp >/dev/null && echo found").find("found") == std::string::npos)
+    GTEST_SKIP() << "no lmp on PATH (Debian package lammps)";
+  const fs::path dir = bench_dir("lammps");
+  const fs::path file = dir / "bench.json";
+  const std::string log = run_capture(bench_command_line(
+      "--set tray.Lx=20 --set tray.Ly=10 --threads 1 --no-per-core --rounds 2 --seconds 0.2 --lammps --json " +
+      file.string()));
+  ASSERT_NE(log.find("rc=0"), std::string::npos) << log;
+  std::ifstream f(file);
+  const nlohmann::json j = nlohmann::json::parse(f);
+  const nlohmann::json& l = j.at("lammps");
+  const std::vector<double> ours = l.at("reference_round_rates"), theirs = l.at("lammps_round_rates"),
+                            ratio = l.at("ratio_rounds");
+  ASSERT_EQ(ratio.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_GT(ours[k], 0);
+    EXPECT_GT(theirs[k], 0);
+    EXPECT_NEAR(ratio[k], ours[k] / theirs[k], 1e-12 * ratio[k]);
+  }
+  EXPECT_NEAR(l.at("ratio_median").get<double>(), 0.5 * (ratio[0] + ratio[1]), 1e-12 * ratio[0]);
+  EXPECT_NE(log.find("reference against LAMMPS, same core, same rounds: median x"), std::string::npos) << log;
+  // Its decks are removed with their folder (named by the bench's pid; no other test makes one).
+  for (const auto& e : fs::directory_iterator(fs::temp_directory_path()))
+    EXPECT_NE(e.path().filename().string().rfind("trayseg-bench-lammps-", 0), 0u) << e.path();
+  fs::remove_all(dir);
+}
+
+// --lammps without a LAMMPS binary, or on the Box2D backend: exit 2 before any work.
+TEST(BenchCommand, LammpsWithoutLmpOrOnBox2DExits2) {
+  const std::string none = run_capture("env PATH=/nonexistent TRAYSEG_LMP= " +
+                                       bench_command_line("--threads 1 --no-per-core --lammps"));
+  EXPECT_NE(none.find("rc=2"), std::string::npos) << none;
+  EXPECT_NE(none.find("--lammps: no LAMMPS binary"), std::string::npos) << none;
+  EXPECT_EQ(none.find("bench:"), std::string::npos) << none;
+  const std::string box2d = run_capture(bench_command_line("--set run.backend=box2d --lammps"));
+  EXPECT_NE(box2d.find("rc=2"), std::string::npos) << box2d;
+  EXPECT_NE(box2d.find("LAMMPS is compared with the reference backend"), std::string::npos) << box2d;
+  EXPECT_EQ(box2d.find("bench:"), std::string::npos) << box2d;
+}
+
 }  // namespace
 }  // namespace trayseg::test
