@@ -1,5 +1,7 @@
 #include "app/studies/export_lammps.hpp"
 
+#include "physics/model/noise.hpp"
+
 #include "app/driver/run.hpp"
 #include "app/driver/simulation.hpp"
 #include "app/io/output_folder.hpp"
@@ -38,11 +40,7 @@ std::string num(std::uint64_t v) { return std::to_string(v); }
 // LAMMPS seeds (RanMars wants 1 .. 900000000; fix langevin adds the MPI rank)
 // from run.seed: splitmix64, so that nearby seeds give unrelated streams.
 std::uint32_t lammps_seed(std::uint64_t seed, int species) {
-  std::uint64_t z = seed + 0x9e3779b97f4a7c15ull;
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-  z ^= z >> 31;
-  const std::uint32_t base = 1 + std::uint32_t(z % 400000000ull);
+  const std::uint32_t base = 1 + std::uint32_t(splitmix64(seed) % 400000000ull);
   return base + (species == 0 ? 0u : 450000000u);  // streams of both species never meet
 }
 
