@@ -65,11 +65,12 @@ constexpr double kPackSeconds = 0.12, kPackExponent = 1.19;
 // 18.1 s for 5024; 0.85 (with init.max_overlap = 0.02): 5.6 s for 1216;
 // glass (0.88, scenarios/glass.toml): 19.0 s for 1077, 50.9 s for 4307.
 constexpr double kDensePackSecondsPerDisc = 4e-3, kGlassPackSecondsPerDisc = 1.8e-2;
-// The reference backend per thread (particle-steps/s): the probe did
-// 4.8e7 at 993 discs and 3.1e7 at 254081 on one thread (trayseg bench:
-// 4.7-4.9e7 at 993), so 3e7 holds for large trays; a second thread adds
-// 0.4-0.9 of one (bench), counted as half.
-constexpr double kReferenceRate = 3e7, kExtraThreadShare = 0.5;
+// The reference backend per thread (particle-steps/s), with the SIMD first
+// half (docs/speed.md, `trayseg bench --scale 1,16,100,1007`): 1.07-1.09e8
+// at 993 discs, 5.9-7.6e7 at 15880, 4.0-4.9e7 at 99251, 3.5-3.75e7 at
+// 999451, i.e. kReferenceRate * (N / 1000)^kReferenceExponent (1e8, 6.4e7,
+// 4.8e7, 3.3e7); a second thread adds 0.3-0.8 of one (bench), counted as half.
+constexpr double kReferenceRate = 1e8, kReferenceExponent = -0.16, kExtraThreadShare = 0.5;
 // Box2D (one thread), particle-steps/s: its cost per disc grows with N:
 // 1.9e6 at 993 discs, 5.2e5 at 15880, 3.2e5 at 63520 (box2d.dt = 1e-3,
 // probe), and 1.8e4 at 254081 when the machine ran the others 3.9x slower
@@ -176,7 +177,8 @@ ResourceEstimate estimate_resources(const Scenario& s, const ResourceOptions& o)
   if (o.runs) {
     for (const std::string& b : backends) {
       const double rate = b == "box2d" ? kBox2DRate * std::min(1.0, std::pow(std::max(e.discs, 1.0) / 1000, kBox2DExponent))
-                                       : kReferenceRate * (1 + kExtraThreadShare * (std::max(o.threads, 1) - 1));
+                                       : kReferenceRate * std::min(1.0, std::pow(std::max(e.discs, 1.0) / 1000, kReferenceExponent)) *
+                                             (1 + kExtraThreadShare * (std::max(o.threads, 1) - 1));
       e.run_seconds += e.discs * e.steps / rate;
     }
   }
