@@ -373,7 +373,8 @@ void write_sweep_state(const Plan& plan, const std::vector<std::string>& status)
 }
 
 // Runs every point not completed yet, `--jobs` at once, as `trayseg run`
-// processes of self_exe. False when a run cannot be started.
+// processes of self_exe (`trayseg resume` for a point with a checkpoint).
+// False when a run cannot be started.
 bool run_points(const SweepOptions& o, const Plan& plan, const std::string& self_exe) {
   using clock = std::chrono::steady_clock;
   const auto t0 = clock::now();
@@ -397,11 +398,19 @@ bool run_points(const SweepOptions& o, const Plan& plan, const std::string& self
   while (next < todo.size() || !running.empty()) {
     while (next < todo.size() && int(running.size()) < jobs) {
       const std::size_t i = todo[next++];
-      std::vector<std::string> args = {"run", o.scenario, "--out", (out / pts[i].name).string(), "--threads", "1",
-                                       "--no-progress", "--force"};
+      const fs::path dir = out / pts[i].name;
+      std::vector<std::string> args;
+      if (fs::exists(dir / "checkpoint.bin")) {
+        // A point stopped part-way (a signal, or its process killed after
+        // a checkpoint.interval checkpoint) continues from its checkpoint,
+        // with the bits of an uninterrupted run.
+        args = {"resume", dir.string(), "--threads", "1", "--no-progress"};
+      } else {
+        args = {"run", o.scenario, "--out", dir.string(), "--threads", "1", "--no-progress", "--force"};
+        for (const auto& ov : o.overrides) { args.push_back("--set"); args.push_back(ov); }
+        for (const auto& ov : pts[i].sets) { args.push_back("--set"); args.push_back(ov); }
+      }
       if (!o.video) args.push_back("--no-video");
-      for (const auto& ov : o.overrides) { args.push_back("--set"); args.push_back(ov); }
-      for (const auto& ov : pts[i].sets) { args.push_back("--set"); args.push_back(ov); }
       const pid_t pid = spawn_run(self_exe, args, out / "logs" / (pts[i].name + ".log"));
       if (pid < 0) {
         std::cerr << "error: cannot start " << self_exe << "\n";

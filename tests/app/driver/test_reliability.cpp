@@ -436,5 +436,55 @@ TEST(ReliabilityCli, SignalWhilePackingSaysSoAndWritesNothing) {
   fs::remove_all(dir);
 }
 
+// The pid of the process whose command line holds `arg` (and is not this
+// one), or -1: the `trayseg run` a sweep started for a point.
+pid_t process_with_argument(const std::string& arg) {
+  for (const auto& e : fs::directory_iterator("/proc")) {
+    const std::string name = e.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    const std::string cmd = read_text(e.path() / "cmdline");  // NUL-separated
+    if (pid_t(std::stol(name)) != ::getpid() && cmd.find(std::string("run") + '\0') != std::string::npos &&
+        cmd.find(arg + '\0') != std::string::npos)
+      return pid_t(std::stol(name));
+  }
+  return -1;
+}
+
+// A sweep point interrupted part-way continues from its checkpoint when the
+// sweep is run again, and ends with the bits of a sweep never interrupted.
+TEST(ReliabilityCli, SweepResumesAnInterruptedPointFromItsCheckpoint) {
+  const fs::path dir = empty_dir("sweep_resume");
+  auto sweep = [&](const fs::path& out) {
+    return with({"sweep", kStripes, "--grid", "run.seed=1", "--jobs", "1", "--no-progress", "--out", out.string()},
+                {"--set", "species.big.count=40", "--set", "species.small.count=90", "--set", "run.duration=10",
+                 "--set", "run.dump_interval=0.05", "--set", "run.dt=2e-5", "--window", "1"});
+  };
+  ASSERT_EQ(run_binary(sweep(dir / "A"), dir / "A.log"), 0) << read_text(dir / "A.log");
+  const fs::path point = dir / "B" / "p000";
+  {
+    Child b(sweep(dir / "B"), dir / "B.log");
+    auto frames_written = [&] {
+      const std::string d = read_text(point / "dump.lammpstrj");
+      std::size_t count = 0;
+      for (std::size_t p = d.find("ITEM: TIMESTEP"); p != std::string::npos; p = d.find("ITEM: TIMESTEP", p + 1)) ++count;
+      return count;
+    };
+    pid_t run = -1;
+    ASSERT_TRUE(wait_for(b, [&] { return frames_written() >= 3 && (run = process_with_argument(point.string())) > 0; }))
+        << "the point ended before the signal; make it longer";
+    ::kill(run, SIGINT);  // as a Ctrl-C would reach the sweep's runs
+    EXPECT_EQ(b.wait(), 1) << read_text(dir / "B.log");  // the sweep ends, a point not completed
+  }
+  ASSERT_EQ(summary(point)["status"], "interrupted") << read_text(dir / "B" / "logs" / "p000.log");
+  ASSERT_TRUE(fs::exists(point / kCheckpointFile));
+  ASSERT_EQ(run_binary(sweep(dir / "B"), dir / "B2.log"), 0) << read_text(dir / "B2.log");
+  EXPECT_NE(read_text(dir / "B" / "logs" / "p000.log").find("resuming"), std::string::npos)
+      << read_text(dir / "B" / "logs" / "p000.log");
+  EXPECT_EQ(summary(point)["status"], "completed");
+  EXPECT_EQ(read_text(point / "dump.lammpstrj"), read_text(dir / "A" / "p000" / "dump.lammpstrj"));
+  EXPECT_EQ(read_text(point / "series.csv"), read_text(dir / "A" / "p000" / "series.csv"));
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace trayseg::test
