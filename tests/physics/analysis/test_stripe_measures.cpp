@@ -11,7 +11,6 @@
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -355,9 +354,7 @@ TEST(OrderParameters, PackedRandomMixture) {
 
 TEST(StripeMeasuresAnalyze, ColumnsAndBandsOfTheUnequalBands) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / (std::to_string(::getpid()) + "_trayseg_stripe_measures");
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = empty_dir("stripe_measures");
   const DiscState d = banded(kUnequal);
   {
     std::ofstream f(dir / "dump.lammpstrj");
@@ -406,9 +403,7 @@ TEST(StripeMeasuresAnalyze, ColumnsAndBandsOfTheUnequalBands) {
 // 200 s with a 300-s window; not with the default, 500 s.
 TEST(StripeMeasuresAnalyze, StationaritySinceTheLastChangeOfTheStripeCount) {
   namespace fs = std::filesystem;
-  const fs::path dir = fs::temp_directory_path() / (std::to_string(::getpid()) + "_trayseg_stationarity");
-  fs::remove_all(dir);
-  fs::create_directories(dir);
+  const fs::path dir = empty_dir("stationarity");
   const DiscState three = banded(kUnequal);
   DiscState mixed = three;
   std::vector<std::size_t> order(mixed.size());
