@@ -176,18 +176,12 @@ nlohmann::json stationarity_json(const AnalyzeOptions& o, const Measured& m) {
   };
   const std::size_t ct = column("t"), cs = column("stroboscopic"), cn = column("stripe_count_rs"),
                     co = column("order_cg");
-  std::vector<double> t, order;
-  std::vector<int> count;
-  for (const Row& r : m.rows) {
-    if (!std::isfinite(r[ct].v) || r[cs].v != 1 || !std::isfinite(r[cn].v) || !std::isfinite(r[co].v)) continue;
-    if (!t.empty() && !(r[ct].v > t.back())) continue;
-    t.push_back(r[ct].v);
-    count.push_back(int(r[cn].v));
-    order.push_back(r[co].v);
-  }
+  StationarySeries series;
+  for (const Row& r : m.rows)
+    if (r[cs].v == 1 && std::isfinite(r[cn].v)) series.add(r[ct].v, int(r[cn].v), r[co].v);
   StationarityOptions so;
   so.window = o.stationary_window;
-  const Stationarity s = stationarity(t, count, order, so);
+  const Stationarity s = series.result(so);
   return {{"stationary", s.stationary},
           {"since", json_number(s.since)},
           {"stripe_count", s.count},
@@ -195,7 +189,7 @@ nlohmann::json stationarity_json(const AnalyzeOptions& o, const Measured& m) {
           {"order_cg_mean", s.order_mean},
           {"order_cg_change", s.order_change},
           {"reason", s.reason},
-          {"frames", t.size()},
+          {"frames", series.size()},
           {"rule", "the earliest frame t_s from which to the last frame (at least window s) the stripe count equals "
                    "its most frequent value in at least agreement of the frames, starting at that value, and "
                    "mean order_cg changes by at most order_drift between the halves; stroboscopic frames"},

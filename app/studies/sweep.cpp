@@ -159,18 +159,13 @@ Classified classify(const fs::path& dir, const SweepOptions& o) {
   PairCorrelation g;
   bool have_g = false;
   StroboscopicMSD msd(s.Lx);
-  std::vector<double> strobe_t, strobe_order;
-  std::vector<int> strobe_count;
-  for (const DumpFrame& f : frames) {
-    if (!is_stroboscopic(f.time, frames.front().time, drive)) continue;
-    if (!strobe_t.empty() && !(f.time > strobe_t.back())) continue;
-    strobe_t.push_back(f.time);
-    strobe_count.push_back(stripe_profile(f.discs, s.Lx).count);
-    strobe_order.push_back(coarse_segregation(f.discs, s.Lx, s.Ly).order);
-  }
+  StationarySeries series;
+  for (const DumpFrame& f : frames)
+    if (is_stroboscopic(f.time, frames.front().time, drive))
+      series.add(f.time, stripe_profile(f.discs, s.Lx).count, coarse_segregation(f.discs, s.Lx, s.Ly).order);
   StationarityOptions so;
   so.window = o.stationary_window;
-  const Stationarity stat = stationarity(strobe_t, strobe_count, strobe_order, so);
+  const Stationarity stat = series.result(so);
   c.stationary = stat.stationary;
   c.stationary_since = stat.since;
   for (const DumpFrame& f : frames) {

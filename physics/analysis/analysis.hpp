@@ -582,6 +582,20 @@ struct Stationarity {
 Stationarity stationarity(const std::vector<double>& t, const std::vector<int>& count,
                           const std::vector<double>& order, const StationarityOptions& o = {});
 
+// The series stationarity() reads, gathered frame by frame (analyze from
+// its rows, sweep from a run's dump): a frame whose time is not after the
+// last one kept, or whose order is not finite, is left out.
+class StationarySeries {
+ public:
+  void add(double t, int stripe_count, double order_cg);
+  std::size_t size() const { return t_.size(); }
+  Stationarity result(const StationarityOptions& o) const { return stationarity(t_, count_, order_, o); }
+
+ private:
+  std::vector<double> t_, order_;
+  std::vector<int> count_;
+};
+
 // ---------------------------------------------------------------------------
 // Mean force between two fixed discs and its potential (the depletion scene).
 //

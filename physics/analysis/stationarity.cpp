@@ -102,4 +102,11 @@ Stationarity stationarity(const std::vector<double>& t, const std::vector<int>& 
   return last;
 }
 
+void StationarySeries::add(double t, int stripe_count, double order_cg) {
+  if (!std::isfinite(t) || !std::isfinite(order_cg) || (!t_.empty() && !(t > t_.back()))) return;
+  t_.push_back(t);
+  count_.push_back(stripe_count);
+  order_.push_back(order_cg);
+}
+
 }  // namespace trayseg

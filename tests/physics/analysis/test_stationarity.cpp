@@ -129,5 +129,25 @@ TEST(Stationarity, RefusesMismatchedOrUnorderedSeriesAndBadOptions) {
                std::invalid_argument);
 }
 
+// StationarySeries keeps a frame only after the last one kept and with a
+// finite order, and its result is stationarity() of what it kept.
+TEST(Stationarity, SeriesLeavesOutRepeatedUnorderedAndUndefinedFrames) {
+  const Series s = series(1000, 1, [](double t) { return t < 200 ? 3 : 4; }, flat);
+  StationarySeries kept;
+  for (std::size_t k = 0; k < s.t.size(); ++k) {
+    kept.add(s.t[k], s.count[k], s.order[k]);
+    kept.add(s.t[k], 9, 0.1);                                    // the same time again
+    if (k > 0) kept.add(s.t[k - 1], 9, 0.1);                     // an earlier time
+    kept.add(s.t[k] + 0.25, 9, std::nan(""));                   // no order
+  }
+  EXPECT_EQ(kept.size(), s.t.size());
+  const Stationarity a = kept.result({}), b = stationarity(s.t, s.count, s.order);
+  EXPECT_TRUE(b.stationary);
+  EXPECT_EQ(a.stationary, b.stationary);
+  EXPECT_EQ(a.since, b.since);
+  EXPECT_EQ(a.count, 4);
+  EXPECT_EQ(a.share, b.share);
+}
+
 }  // namespace
 }  // namespace trayseg::test
