@@ -3,9 +3,13 @@
 //
 // Own steps (the default): each backend at a step that its own accuracy
 // allows. The reference at the scenario's run.dt, which must be at most
-// kCompareReferenceMaxDt = 2.5e-5 s, the reference step the accuracy
-// report recommends (docs/accuracy.md: every error within its tolerance
-// for the paper's contact law); a larger run.dt is refused (exit 2). Box2D
+// kCompareReferenceMaxDt = 2.5e-5 s, the reference step of the full
+// accuracy report (docs/accuracy.md: every error within its tolerance at
+// its one contact phase); a larger run.dt is refused (exit 2). Scanned
+// over where a contact starts, the restitution error there is 0.97%, and
+// the contact-level recommendation is 1.5e-5 s; the ceiling stays at the
+// step the REPRODUCTION runs use (2e-5, 2.5e-5 s) until the report's
+// segregation stage says which step segregation needs. Box2D
 // at its own step (box2d.dt, or the automatic one from the density). The
 // two are sampled at common times t_k = k run.series_interval: each backend
 // at step steps_of(t_k, its dt), so a sample's state lies within dt/2 of
@@ -104,8 +108,8 @@ struct CompareOptions {
   bool same_step = false;             // both backends at one step (one noise history); default: each at its own
 };
 
-// The largest run.dt of the reference in the own-steps mode (s): the
-// accuracy report's recommended reference step (docs/accuracy.md).
+// The largest run.dt of the reference in the own-steps mode (s): the full
+// accuracy report's reference step (docs/accuracy.md; see the top of this file).
 constexpr double kCompareReferenceMaxDt = 2.5e-5;
 
 // The common time step of a comparison (see the top of this file).
