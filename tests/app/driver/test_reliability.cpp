@@ -153,7 +153,8 @@ std::uint64_t checkpoint_step(const fs::path& dir) {
 TEST(ReliabilityCli, SigintThenResumeEqualsAnUninterruptedRun) {
   const fs::path dir = empty_dir("sigint");
   // Long enough that the run is still going after the wait below on an idle
-  // machine (about 3 s of wall time there).
+  // machine (500000 steps of 130 discs: about 0.7 s of wall time at the
+  // SIMD step's 1e8 particle-steps/s).
   const auto args = small_run(10.0);
   const auto t0 = Clock::now();
   ASSERT_EQ(run_binary(with({"run", kStripes, "--out", (dir / "A").string()}, args), dir / "A.log"), 0)
@@ -161,19 +162,16 @@ TEST(ReliabilityCli, SigintThenResumeEqualsAnUninterruptedRun) {
   const double whole_wall = std::chrono::duration<double>(Clock::now() - t0).count();
 
   Child b(with({"run", kStripes, "--out", (dir / "B").string()}, args), dir / "B.log");
-  // About 0.5 s, and at least one dump frame after the first.
-  const auto t1 = Clock::now();
+  // At least two dump frames after the first (0.1 s of the run's 10 s).
   // Frames are counted, not seconds: the start (packing) takes longer under
-  // the sanitizers.
+  // the sanitizers, and the run itself can take less than a second.
   auto frames_written = [&] {
     const std::string d = read_text(dir / "B" / "dump.lammpstrj");
     std::size_t count = 0;
     for (std::size_t p = d.find("ITEM: TIMESTEP"); p != std::string::npos; p = d.find("ITEM: TIMESTEP", p + 1)) ++count;
     return count;
   };
-  ASSERT_TRUE(wait_for(b, [&] {
-    return std::chrono::duration<double>(Clock::now() - t1).count() >= 0.5 && frames_written() >= 3;
-  })) << "the run ended before the signal; make it longer";
+  ASSERT_TRUE(wait_for(b, [&] { return frames_written() >= 3; })) << "the run ended before the signal; make it longer";
   b.signal(SIGINT);
   const auto t_sig = Clock::now();
   ASSERT_EQ(b.wait(), 130) << read_text(dir / "B.log");
@@ -184,7 +182,7 @@ TEST(ReliabilityCli, SigintThenResumeEqualsAnUninterruptedRun) {
   EXPECT_EQ(sb["signal"], "SIGINT");
   const std::uint64_t at = sb["steps"];
   EXPECT_GT(at, 0u);
-  EXPECT_LT(at, 150000u);  // 3 s at dt 2e-5: stopped before the end
+  EXPECT_LT(at, 500000u);  // 10 s at dt 2e-5: stopped before the end
   EXPECT_TRUE(fs::exists(dir / "B" / kCheckpointFile));
   EXPECT_EQ(read_checkpoint(dir / "B" / kCheckpointFile).step, at);
   const long part1 = video_frames(dir / "B" / "video.mp4");
@@ -232,7 +230,9 @@ TEST(ReliabilityCli, SigintThenResumeEqualsAnUninterruptedRun) {
 // checkpoint's lengths, equal the uninterrupted run's.
 TEST(ReliabilityCli, KilledRunResumesFromThePreviousCheckpoint) {
   const fs::path dir = empty_dir("kill");
-  const auto args = small_run(20.0);  // several 0.5 s checkpoints before it ends, also on an idle machine
+  // Several 0.5 s checkpoints before it ends, also on an idle machine:
+  // 3e6 steps of 130 discs, about 4 s of wall time at 1e8 particle-steps/s.
+  const auto args = small_run(60.0);
   ASSERT_EQ(run_binary(with({"run", kStripes, "--no-video", "--out", (dir / "A").string()}, args), dir / "A.log"), 0)
       << read_text(dir / "A.log");
 
