@@ -170,6 +170,20 @@ HWY_EXPORT(FirstHalf);
 
 double first_half_lanes(const FirstHalfLanes& a) { return HWY_DYNAMIC_DISPATCH(FirstHalf)(a); }
 
+void set_bath_step(FirstHalfLanes& a, const TrayBath& bath, const TrayBath::StepCoefficients& k,
+                   std::uint64_t step) {
+  for (int sp = 0; sp < kSpeciesCount; ++sp) {
+    a.decay[sp] = bath.decay(sp);
+    a.sigma_v[sp] = bath.sigma_v(sp);
+    a.u_begin[sp] = k.u_begin[sp];
+    a.u_end[sp] = k.u_end[sp];
+  }
+  a.noise = bath.noise_on();
+  a.key[0] = bath.rng().key().v[0];
+  a.key[1] = bath.rng().key().v[1];
+  a.step = step;
+}
+
 std::string simd_target() {
   // The dispatch table's choice: the best target both compiled and supported.
   for (const std::int64_t t : hwy::SupportedAndGeneratedTargets()) return hwy::TargetName(t);

@@ -12,6 +12,7 @@
 #pragma once
 
 #include "physics/model/constants.hpp"
+#include "physics/model/tray_bath.hpp"
 
 #include <cstdint>
 #include <string>
@@ -39,6 +40,11 @@ struct FirstHalfLanes {
   std::uint32_t key[2] = {};                  // Philox key: the run's seed (CounterRng)
   std::uint64_t step = 0;                     // Philox counter (steps)
 };
+
+// Sets a's drag-and-noise fields (decay .. step) to `bath`'s update of
+// step `step`, whose per-step constants are `k` (bath.coefficients(step)).
+void set_bath_step(FirstHalfLanes& a, const TrayBath& bath, const TrayBath::StepCoefficients& k,
+                   std::uint64_t step);
 
 // Writes the state out of discs [lo, hi) and returns their largest squared
 // displacement since the last list build (cm^2), as the scalar loop does.

@@ -194,17 +194,8 @@ double ReferenceBackend::first_half(std::size_t lo, std::size_t hi, std::uint64_
     a.species = species_.data(); a.fixed = fixed_.data(); a.id = id_.data();
     a.hdt = hdt;
     a.pending = pending;
-    for (int sp = 0; sp < kSpeciesCount; ++sp) {
-      a.inv_mass[sp] = inv_mass_[sp];
-      a.decay[sp] = bath_.decay(sp);
-      a.sigma_v[sp] = bath_.sigma_v(sp);
-      a.u_begin[sp] = k.u_begin[sp];
-      a.u_end[sp] = k.u_end[sp];
-    }
-    a.noise = bath_.noise_on();
-    a.key[0] = bath_.rng().key().v[0];
-    a.key[1] = bath_.rng().key().v[1];
-    a.step = step;
+    for (int sp = 0; sp < kSpeciesCount; ++sp) a.inv_mass[sp] = inv_mass_[sp];
+    set_bath_step(a, bath_, k, step);
     return first_half_lanes(a);
   }
   double dmax = 0;

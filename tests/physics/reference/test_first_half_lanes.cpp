@@ -105,17 +105,8 @@ double lanes_first_half(const Discs& in, Discs& out, const TrayBath& bath, const
   a.species = in.species.data(); a.fixed = in.fixed.data(); a.id = in.id.data();
   a.hdt = hdt;
   a.pending = pending;
-  for (int s = 0; s < 2; ++s) {
-    a.inv_mass[s] = inv_mass[s];
-    a.decay[s] = bath.decay(s);
-    a.sigma_v[s] = bath.sigma_v(s);
-    a.u_begin[s] = k.u_begin[s];
-    a.u_end[s] = k.u_end[s];
-  }
-  a.noise = bath.noise_on();
-  a.key[0] = bath.rng().key().v[0];
-  a.key[1] = bath.rng().key().v[1];
-  a.step = step;
+  for (int s = 0; s < 2; ++s) a.inv_mass[s] = inv_mass[s];
+  set_bath_step(a, bath, k, step);
   return first_half_lanes(a);
 }
 
