@@ -165,6 +165,7 @@ struct BenchResults {
   std::map<int, std::vector<Backend::PhaseTime>> profile;   // of each thread count's first round
   std::vector<int> cores;                                   // the cores measured one by one
   double round_trip_ticks = 0, round_trip_ns = 0;           // a cache line between the first two cores and back
+  DiscState warm;  // the state every measurement starts from: kWarmup past the packing (also --lammps's)
 };
 
 // Each round's ratios a[k] / b[k], and their median.
@@ -251,12 +252,12 @@ std::uint64_t thread_rounds(const BenchOptions& o, const Scenario& s, const Disc
   using clock = std::chrono::steady_clock;
   const double n = double(init.size());
   // Warm up past the first contacts: the mixture at rest has none.
-  DiscState warm;
   {
     Simulation sim = bench_simulation(s, init, 1);
     run_to(sim, sim.steps(bench_detail::kWarmup));
-    warm = sim.state();
+    res.warm = sim.state();
   }
+  const DiscState& warm = res.warm;
   // Calibrate the number of steps from a short single-thread run.
   std::uint64_t steps;
   {
@@ -417,7 +418,7 @@ int bench_command(const BenchOptions& o) {
     std::fflush(stdout);
     if (!sizes.empty()) report["scale"] = bench_detail::bench_scale(o, sizes);
     std::fflush(stdout);
-    if (!lmp.empty()) report["lammps"] = bench_detail::bench_lammps(o, s, init, lmp);
+    if (!lmp.empty()) report["lammps"] = bench_detail::bench_lammps(o, s, res.warm, lmp);
     if (!o.json.empty()) write_json_atomically(o.json, report);
     return same ? 0 : 1;
   } catch (const Stopped& e) {

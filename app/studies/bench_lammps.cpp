@@ -21,22 +21,16 @@ namespace trayseg::bench_detail {
 
 namespace fs = std::filesystem;
 
-nlohmann::ordered_json bench_lammps(const BenchOptions& o, const Scenario& s, const DiscState& init,
+nlohmann::ordered_json bench_lammps(const BenchOptions& o, const Scenario& s, const DiscState& warm,
                                     const std::string& lmp) {
   using clock = std::chrono::steady_clock;
-  const double n = double(init.size()), dt = s.backend_dt();
-  DiscState warm;
-  {
-    Simulation sim = bench_simulation(s, init, 1);
-    run_to(sim, sim.steps(kWarmup));
-    warm = sim.state();
-  }
+  const double n = double(warm.size()), dt = s.backend_dt();
   const fs::path work = fs::temp_directory_path() / ("trayseg-bench-lammps-" + std::to_string(::getpid()));
   const accuracy::LammpsPeer peer{lmp, work};
   const std::vector<int> cores = allowed_cores();
   const int core = cores.empty() ? -1 : cores.front();
   std::printf("lammps: %s, %zu discs, dt = %g s, one process against one reference thread, alternated on core %d\n",
-              lmp.c_str(), init.size(), dt, core);
+              lmp.c_str(), warm.size(), dt, core);
   std::vector<double> ours, theirs, ratio;
   std::string failure;
   for (int r = 0; r < o.rounds && failure.empty(); ++r) {

@@ -53,10 +53,11 @@ Scenario glue_scenario(const BenchOptions& o);
 nlohmann::ordered_json bench_glue(const BenchOptions& o, const Scenario& s);
 
 // Rounds of one reference thread and one LAMMPS process (`lmp`) on the
-// bench scene from the same warmed-up state, alternated on one core;
-// prints each round's rates and their ratio, returns the JSON object
-// "lammps". Throws Stopped, or std::runtime_error if lmp fails.
-nlohmann::ordered_json bench_lammps(const BenchOptions& o, const Scenario& s, const DiscState& init,
+// bench scene from `warm` (the thread comparison's warmed-up state),
+// alternated on one core; prints each round's rates and their ratio,
+// returns the JSON object "lammps". Throws Stopped, or std::runtime_error
+// if lmp fails.
+nlohmann::ordered_json bench_lammps(const BenchOptions& o, const Scenario& s, const DiscState& warm,
                                     const std::string& lmp);
 
 }  // namespace trayseg::bench_detail
