@@ -97,7 +97,12 @@ struct Size {
   double pack_seconds = 0, pack_cpu_seconds = 0, warm_seconds = 0;  // wall, the thread's CPU (s)
   std::optional<double> peak_bytes, resident_bytes;  // growth over the scene (bytes)
   std::optional<Simulation> sim;
-  std::uint64_t warm_steps = 0, steps = 0;           // per measurement (steps)
+  std::vector<std::uint8_t> start;                   // the backend's state at the warm-up's end: each window's start
+  std::uint64_t warm_steps = 0;                      // (steps)
+  std::uint64_t steps = 0;                           // what --seconds of wall time would cover (steps)
+  std::uint64_t window = 0;                          // steps per window, the same for every size (steps)
+  std::uint64_t repeats = 1;                         // windows per round (1)
+  std::uint64_t measured_steps = 0;                  // over all rounds (steps)
   std::vector<Backend::PhaseTime> warm_profile;       // cumulative at the warm-up's end
   std::vector<double> rates, cpu_rates;               // each round's, per wall and per CPU second (particle-steps/s)
 };
@@ -123,6 +128,7 @@ void set_up(const BenchOptions& o, Size& z) {
   z.warm_seconds = std::chrono::duration<double>(clock::now() - t0).count();
   z.warm_profile = z.sim->backend().profile();
   const Memory after = memory_now();
+  z.start = z.sim->backend().save();  // after the reading: the bench's own copy is not the simulation's memory
   if (reset && before && after.hwm) z.peak_bytes = *after.hwm - *before;
   if (before && after.rss) z.resident_bytes = *after.rss - *before;
   // Steps per measurement from the warm-up's speed (a short run if there was none).
@@ -140,7 +146,7 @@ void set_up(const BenchOptions& o, Size& z) {
 nlohmann::ordered_json round_profile(const Size& z) {
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   const std::vector<Backend::PhaseTime> end = z.sim->backend().profile();
-  const double s1 = double(z.sim->step()), s0 = double(z.warm_steps);
+  const double s0 = double(z.warm_steps), s1 = s0 + double(z.measured_steps);
   if (end.size() != z.warm_profile.size() || s1 <= s0) return out;
   for (std::size_t k = 0; k < end.size(); ++k) {
     const double ticks = (end[k].ticks_per_step * s1 - z.warm_profile[k].ticks_per_step * s0) / (s1 - s0);
@@ -178,7 +184,8 @@ nlohmann::ordered_json size_json(const Size& z, const Size& z0) {
   e["pack_seconds"] = z.pack_seconds;
   e["pack_cpu_seconds"] = z.pack_cpu_seconds;
   e["warmup_wall_seconds"] = z.warm_seconds;
-  e["steps_per_measurement"] = z.steps;
+  e["window_steps"] = z.window;
+  e["windows_per_round"] = z.repeats;
   e["round_rates"] = z.rates;
   e["round_cpu_rates"] = z.cpu_rates;
   e["best_rate"] = best;
@@ -298,21 +305,47 @@ nlohmann::ordered_json bench_scale(const BenchOptions& o, const std::vector<Scen
     z.factor = f[k];
     set_up(o, z);
     std::printf("  F %g: tray %.4g x %.4g cm, %zu discs, packed in %.3g s; peak memory +%.3g MB (%.0f B per disc), "
-                "resident +%.3g MB; warm-up %.3g s wall, %llu steps per measurement\n",
+                "resident +%.3g MB; warm-up %.3g s wall, %llu steps in --seconds\n",
                 z.factor, z.s.Lx, z.s.Ly, z.n, z.pack_seconds, z.peak_bytes.value_or(0) / 1e6,
                 z.peak_bytes.value_or(0) / double(z.n), z.resident_bytes.value_or(0) / 1e6, z.warm_seconds,
                 static_cast<unsigned long long>(z.steps));
     std::fflush(stdout);
   }
+  // Every size is measured on the same window of simulated time: `window`
+  // steps from the end of its warm-up, its state restored before each
+  // window. The cost of a step depends on the state (just after the
+  // packing a disc has about five times the contacts it has 0.2 s later:
+  // docs/speed.md), so sizes measured over different stretches of time
+  // would differ by their physics, not by their size. The window is what
+  // --seconds covers on the largest size; a smaller size repeats it about
+  // as often as its steps are cheaper, so every size gets about --seconds.
+  std::uint64_t window = sizes.front().steps;
+  for (const Size& z : sizes) window = std::min(window, z.steps);
+  for (Size& z : sizes) {
+    z.window = window;
+    z.repeats = std::max<std::uint64_t>(1, z.steps / window);
+  }
+  std::printf("  each size measured on the same %llu steps (%.3g s of simulated time) after its warm-up, "
+              "restored before each window; windows per round:",
+              static_cast<unsigned long long>(window), double(window) * scenarios.front().backend_dt());
+  for (const Size& z : sizes) std::printf(" %llu", static_cast<unsigned long long>(z.repeats));
+  std::printf("\n");
   for (int r = 0; r < o.rounds; ++r) {
     for (Size& z : sizes) {
-      const auto t0 = clock::now();
-      const double c0 = thread_cpu_seconds();
-      run_to(*z.sim, z.sim->step() + z.steps);
-      const double c = thread_cpu_seconds() - c0;
-      const double w = std::chrono::duration<double>(clock::now() - t0).count();
-      z.rates.push_back(double(z.steps) * double(z.n) / w);
-      z.cpu_rates.push_back(double(z.steps) * double(z.n) / c);
+      double w = 0, c = 0;
+      for (std::uint64_t k = 0; k < z.repeats; ++k) {
+        z.sim->backend().restore(z.start);
+        const std::uint64_t from = z.sim->step();
+        const auto t0 = clock::now();
+        const double c0 = thread_cpu_seconds();
+        run_to(*z.sim, from + window);
+        c += thread_cpu_seconds() - c0;
+        w += std::chrono::duration<double>(clock::now() - t0).count();
+        z.measured_steps += window;
+      }
+      const double work = double(window) * double(z.repeats) * double(z.n);
+      z.rates.push_back(work / w);
+      z.cpu_rates.push_back(work / c);
     }
     std::printf("  round %d:", r + 1);
     for (const Size& z : sizes) std::printf("  %zu discs %.3g (per CPU s %.3g)", z.n, z.rates.back(), z.cpu_rates.back());

@@ -106,6 +106,12 @@ TEST(BenchCommand, ScaleGlueAndJsonAreConsistent) {
     EXPECT_DOUBLE_EQ(z.at("peak_bytes_per_disc").get<double>(), z.at("peak_bytes").get<double>() / z.at("discs").get<double>());
     EXPECT_FALSE(z.at("profile").empty());
   }
+  // Both sizes are measured on the same window of simulated time after
+  // their warm-up; the smaller one repeats it at least as often.
+  EXPECT_EQ(a.at("window_steps"), c.at("window_steps"));
+  EXPECT_GE(c.at("window_steps").get<long>(), 20);
+  EXPECT_GE(c.at("windows_per_round").get<long>(), 1);
+  EXPECT_GE(a.at("windows_per_round").get<long>(), c.at("windows_per_round").get<long>());
   EXPECT_EQ(a.at("cost_relative"), 1.0);
   EXPECT_EQ(a.at("cost_relative_cpu"), 1.0);
   EXPECT_EQ(j.at("scale").at("extrapolated").at("discs"), 1e6);
