@@ -26,6 +26,9 @@ Subcommand add_sweep(CLI::App& app) {
                 "shortest stationary stretch at a run's end (s): phase_diagram.csv's stationary column")
       ->check(positive_real())->capture_default_str();
   off_flag(c, "--no-progress", o->progress, "no progress lines on stderr");
+  c->add_flag("--no-run", o->no_run,
+              "start no run: write phase_diagram.csv and .png from the points completed so far (the others "
+              "are listed with their status), e.g. while the sweep runs");
   // Each point is a `trayseg run` of this very binary.
   return {c, [o] { return sweep_command(*o, std::filesystem::read_symlink("/proc/self/exe").string()); }};
 }

@@ -466,8 +466,17 @@ int sweep_command(const SweepOptions& o, const std::string& self_exe) {
     std::cerr << "error: " << e.what() << "\n";
     return kExitBadInput;
   }
-  if (!run_points(o, plan, self_exe)) return kExitFailure;
   const fs::path& out = plan.out;
+  if (o.no_run) {
+    // The table so far of a sweep that is running or was stopped: its
+    // folder must hold the sweep (plan_sweep checked that it is this one).
+    if (!fs::exists(out / "sweep.json")) {
+      std::cerr << "error: --no-run: " << out.string() << " holds no sweep yet; run the sweep first\n";
+      return kExitBadInput;
+    }
+  } else if (!run_points(o, plan, self_exe)) {
+    return kExitFailure;
+  }
   const std::vector<Axis>& axes = plan.axes;
   const std::vector<Point>& pts = plan.pts;
   std::vector<Classified> res(pts.size());
@@ -492,6 +501,7 @@ int sweep_command(const SweepOptions& o, const std::string& self_exe) {
   std::cerr << "wrote " << out.string() << "/{sweep.json,phase_diagram.csv" << (axes.size() <= 2 ? ",phase_diagram.png" : "")
             << (ensemble ? ",ensemble.csv" : "")
             << "}: " << ok << " of " << pts.size() << " points completed, " << refused << " refused\n";
+  if (o.no_run) return kExitOk;  // the table was asked for, not the runs
   return ok + refused == pts.size() ? kExitOk : kExitFailure;
 }
 

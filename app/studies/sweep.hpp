@@ -86,6 +86,7 @@ struct SweepOptions {
   int jobs = 0;                        // runs at once (runs; 0 = all cores)
   bool video = false;                  // video.mp4 per point (off: thumbnails come from the dumps)
   bool progress = true;                // progress lines on stderr (bool)
+  bool no_run = false;                 // start no run: the table of the points completed so far (bool)
   double window = 10.0;                // classification window at the end of each run (s)
   double stationary_window = StationarityOptions{}.window;  // shortest stationary stretch at a run's end (s)
   double order_cg_segregated = 0.35;   // order_cg from which a state is segregated (1)

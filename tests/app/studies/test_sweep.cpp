@@ -58,6 +58,31 @@ TEST(Sweep, RunsPointsResumesAndRefusesAnotherSweep) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+// --no-run writes the table of the points completed so far and starts no
+// run: a point whose folder is gone is listed as missing, not run again.
+TEST(Sweep, NoRunTabulatesWhatIsCompletedWithoutRunning) {
+  const fs::path out = fresh_dir("sweep_no_run");
+  const std::string common = "sweep " + kStripes + " --set run.duration=0.3 --set run.dt=4e-5 --window 0.3 "
+                             "--jobs 2 --no-progress --grid species.small.area_fraction=0.1,0.2 "
+                             "--grid species.big.area_fraction=0.1 --out " + out.string();
+  EXPECT_EQ(run_binary(common + " --no-run"), 2);  // no sweep there yet
+  EXPECT_FALSE(fs::exists(out / "phase_diagram.csv"));
+  ASSERT_EQ(run_binary(common), 0);
+  fs::remove_all(out / "p001");
+  fs::remove(out / "phase_diagram.csv");
+  const auto stamp = fs::last_write_time(out / "p000" / "summary.json");
+  ASSERT_EQ(run_binary(common + " --no-run"), 0);
+  EXPECT_FALSE(fs::exists(out / "p001"));  // not run again
+  EXPECT_EQ(fs::last_write_time(out / "p000" / "summary.json"), stamp);
+  const auto rows = read_csv_cells(out / "phase_diagram.csv");
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_EQ(cell(rows, 1, "status"), "completed");
+  EXPECT_FALSE(cell(rows, 1, "class").empty());
+  EXPECT_EQ(cell(rows, 2, "status"), "missing");
+  EXPECT_TRUE(cell(rows, 2, "class").empty()) << cell(rows, 2, "class");
+  fs::remove_all(out);
+}
+
 // phase_diagram.csv's stationarity is analyze's, with the same window, and
 // a rerun on the folder with another --stationary-window reclassifies the
 // points without rerunning them.
