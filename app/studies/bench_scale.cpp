@@ -31,6 +31,7 @@ namespace trayseg::bench_detail {
 namespace {
 
 constexpr double kTargetDiscs = 1e6;  // the largest size (discs): extrapolated to if not measured
+constexpr double kTargetReached = 0.95;  // a largest size of at least this share of kTargetDiscs stands for it (1)
 
 std::string num(double v) {
   char buf[40];
@@ -102,7 +103,6 @@ struct Size {
   std::uint64_t steps = 0;                           // what --seconds of wall time would cover (steps)
   std::uint64_t window = 0;                          // steps per window, the same for every size (steps)
   std::uint64_t repeats = 1;                         // windows per round (1)
-  std::uint64_t measured_steps = 0;                  // over all rounds (steps)
   std::vector<Backend::PhaseTime> warm_profile;       // cumulative at the warm-up's end
   std::vector<double> rates, cpu_rates;               // each round's, per wall and per CPU second (particle-steps/s)
 };
@@ -131,7 +131,8 @@ void set_up(const BenchOptions& o, Size& z) {
   z.start = z.sim->backend().save();  // after the reading: the bench's own copy is not the simulation's memory
   if (reset && before && after.hwm) z.peak_bytes = *after.hwm - *before;
   if (before && after.rss) z.resident_bytes = *after.rss - *before;
-  // Steps per measurement from the warm-up's speed (a short run if there was none).
+  // The steps --seconds of wall time covers, from the warm-up's speed (a
+  // short run if there was none); bench_scale makes the window from them.
   double per_step = z.warm_steps ? z.warm_seconds / double(z.warm_steps) : 0.0;
   if (per_step <= 0) {
     const auto t1 = clock::now();
@@ -146,7 +147,8 @@ void set_up(const BenchOptions& o, Size& z) {
 nlohmann::ordered_json round_profile(const Size& z) {
   nlohmann::ordered_json out = nlohmann::ordered_json::array();
   const std::vector<Backend::PhaseTime> end = z.sim->backend().profile();
-  const double s0 = double(z.warm_steps), s1 = s0 + double(z.measured_steps);
+  const double measured = double(z.window) * double(z.repeats) * double(z.rates.size());  // (steps)
+  const double s0 = double(z.warm_steps), s1 = s0 + measured;
   if (end.size() != z.warm_profile.size() || s1 <= s0) return out;
   for (std::size_t k = 0; k < end.size(); ++k) {
     const double ticks = (end[k].ticks_per_step * s1 - z.warm_profile[k].ticks_per_step * s0) / (s1 - s0);
@@ -204,7 +206,8 @@ nlohmann::ordered_json size_json(const Size& z, const Size& z0) {
 
 // Log-log exponents against the disc count, over all sizes and between the
 // two largest (the local one the extrapolation uses: packing grows faster
-// on larger trays), the extrapolation to kTargetDiscs if not measured, and
+// on larger trays), the extrapolation to kTargetDiscs if the largest size
+// is below kTargetReached of it (--scale 1007 packs 999,451 discs), and
 // the worst deviation from the smallest size's cost. Into `j`, and printed.
 void fits(const std::vector<Size>& sizes, nlohmann::ordered_json& j) {
   std::vector<double> discs, cost, cost_cpu, pack;
@@ -228,7 +231,7 @@ void fits(const std::vector<Size>& sizes, nlohmann::ordered_json& j) {
               "%.3f / %.3f (per CPU s %.3f / %.3f), packing CPU time %.3f / %.3f\n",
               ce, ce2, cc, cc2, pe, pe2);
   const std::size_t m = discs.size();
-  if (discs[m - 1] < kTargetDiscs) {
+  if (discs[m - 1] < kTargetReached * kTargetDiscs) {
     const double ratio = kTargetDiscs / discs[m - 1];
     const double pack_x = pack[m - 1] * std::pow(ratio, pe2), cost_x = cost[m - 1] * std::pow(ratio, ce2);
     j["extrapolated"] = {{"discs", kTargetDiscs},
@@ -341,7 +344,6 @@ nlohmann::ordered_json bench_scale(const BenchOptions& o, const std::vector<Scen
         run_to(*z.sim, from + window);
         c += thread_cpu_seconds() - c0;
         w += std::chrono::duration<double>(clock::now() - t0).count();
-        z.measured_steps += window;
       }
       const double work = double(window) * double(z.repeats) * double(z.n);
       z.rates.push_back(work / w);
