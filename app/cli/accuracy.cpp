@@ -20,7 +20,8 @@ void add_stage_options(CLI::App* c, accuracy::AccuracyOptions& o) {
   c->add_option("--segregation", o.segregation.settings,
                 "settings whose order parameter and stripe count after --segregation-time are measured, "
                 "e.g. reference:6e-6 box2d:1e-3:8:1 (each one of the swept settings; the first is the "
-                "baseline); default none: the stage is off");
+                "baseline); default none: the stage is off. Each finished run is kept in "
+                "OUT/segregation_runs/; the same command on the same folder reuses them and runs the rest");
   c->add_option("--segregation-seeds", o.segregation.seeds, "ensemble size of the segregation stage")
       ->capture_default_str();
   c->add_option("--segregation-first-seed", o.segregation.first_seed, "first seed of the segregation stage")
@@ -55,7 +56,8 @@ Subcommand add_accuracy(CLI::App& app) {
       ->capture_default_str();
   add_stage_options(c, *o);
   c->add_option("--jobs", o->jobs, "measurements at once, one thread each")->capture_default_str();
-  c->add_flag("--force", o->force, "write into a non-empty output folder");
+  c->add_flag("--force", o->force,
+              "write into a non-empty output folder (one with another segregation stage: start it afresh)");
   off_flag(c, "--no-progress", o->progress, "no progress lines on stderr");
   return {c, [o] { return accuracy::accuracy_command(*o); }};
 }

@@ -4,8 +4,10 @@
 #include "app/driver/backend_factory.hpp"
 #include "app/driver/run.hpp"
 #include "app/driver/simulation.hpp"
+#include "app/io/checkpoint.hpp"
 #include "app/io/output_folder.hpp"
 #include "app/io/scenario.hpp"
+#include "app/io/summary.hpp"
 #include "app/setup/initial_state.hpp"
 #include "app/studies/lammps_peer.hpp"
 #include "app/studies/study_sampler.hpp"
@@ -20,6 +22,8 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -99,6 +103,7 @@ struct Study {
   std::map<std::uint64_t, DiscState> packed;                 // each seed's packed state of the scene
   std::vector<std::vector<StatRun>> stat_runs;               // per row and seed
   std::vector<std::vector<SegregationRun>> seg_runs;         // per segregation setting and seed
+  std::vector<std::vector<bool>> seg_reused;                 // per segregation setting and seed: from segregation_runs/
 };
 
 // The swept settings (reference ladder ascending, Box2D, LAMMPS if found)
@@ -187,27 +192,140 @@ void measure_costs(Study& st) {
   }
 }
 
-// The segregation runs: seed k's packed state and noise, at each chosen setting.
-void add_segregation_jobs(Study& st, std::vector<Job>& jobs) {
+// ---- a segregation stage that continues where it stopped ------------------
+//
+// Each finished segregation run is kept in segregation_runs/ of the output
+// folder, one JSON file per setting and seed, and accuracy.json names the
+// scene and the run length they belong to. The same command on the same
+// folder (any --segregation settings and seeds) reuses every kept run of
+// that scene and length and runs the others: a stage of hours can be
+// stopped and continued. The rest of the report is measured again.
+
+const char* const kIdentityFile = "accuracy.json";
+const char* const kRunsFolder = "segregation_runs";
+
+// What decides a segregation run besides its setting and seed: the
+// scenario (path and text), its overrides and the run length.
+nlohmann::ordered_json stage_identity(const AccuracyOptions& o) {
+  std::ifstream sf(o.scenario);
+  std::stringstream text;
+  text << sf.rdbuf();
+  nlohmann::ordered_json j;
+  j["scenario"] = o.scenario;
+  j["scenario_text"] = text.str();
+  j["set"] = o.overrides;
+  j["segregation_time"] = o.segregation.duration;
+  return j;
+}
+
+enum class FolderState { Empty, SameStage, Other };
+// Whether `out` is empty (or missing), holds a segregation stage of the
+// same identity, or holds something else.
+FolderState folder_state(const fs::path& out, const nlohmann::ordered_json& identity) {
+  if (!fs::exists(out) || (fs::is_directory(out) && fs::is_empty(out))) return FolderState::Empty;
+  std::ifstream f(out / kIdentityFile);
+  if (!f) return FolderState::Other;
+  try {
+    const nlohmann::json old = nlohmann::json::parse(f);
+    return old.value("identity", nlohmann::json()) == nlohmann::json(identity) ? FolderState::SameStage : FolderState::Other;
+  } catch (const nlohmann::json::exception&) {
+    return FolderState::Other;
+  }
+}
+
+fs::path run_file(const Study& st, const Setting& setting, int seed) {
+  return st.out / kRunsFolder / (folder(setting) + "_seed" + std::to_string(seed) + ".json");
+}
+
+double json_num(const nlohmann::json& v) { return v.is_number() ? v.get<double>() : kNaN; }
+
+// The kept run of this setting and seed, if its file is whole and is that run's.
+std::optional<SegregationRun> load_run(const fs::path& file, const Setting& setting, int seed, double duration) {
+  std::ifstream f(file);
+  if (!f) return std::nullopt;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(f);
+    if (j.at("setting") != setting.label() || j.at("seed") != seed || j.at("segregation_time") != duration) {
+      std::fprintf(stderr, "warning: %s is not the run of %s, seed %d: run again\n", file.string().c_str(),
+                   setting.label().c_str(), seed);
+      return std::nullopt;
+    }
+    SegregationRun r;
+    r.ok = j.at("ok").get<bool>();
+    r.failure = j.at("failure").get<std::string>();
+    r.order = json_num(j.at("order"));
+    r.order_cg = json_num(j.at("order_cg"));
+    r.m_star = j.at("m_star").get<int>();
+    r.stripes = j.at("stripe_count_rs").get<int>();
+    r.wall_s = json_num(j.at("wall_s"));
+    return r;
+  } catch (const nlohmann::json::exception& e) {
+    std::fprintf(stderr, "warning: %s cannot be read (%s): run again\n", file.string().c_str(), e.what());
+    return std::nullopt;
+  }
+}
+
+void keep_run(const fs::path& file, const Setting& setting, int seed, double duration, const SegregationRun& r) {
+  nlohmann::ordered_json j;
+  j["setting"] = setting.label();
+  j["seed"] = seed;
+  j["segregation_time"] = duration;
+  j["ok"] = r.ok;
+  j["failure"] = r.failure;
+  j["order"] = r.order;  // NaN is written as null
+  j["order_cg"] = r.order_cg;
+  j["m_star"] = r.m_star;
+  j["stripe_count_rs"] = r.stripes;
+  j["wall_s"] = r.wall_s;
+  j["version"] = trayseg_version();
+  write_json_atomically(file, j);
+}
+
+// The kept runs into st.seg_runs (marked in st.seg_reused).
+void load_kept_runs(Study& st) {
   const SegregationStage& sg = st.o.segregation;
   st.seg_runs.assign(st.seg_rows.size(), std::vector<SegregationRun>(std::size_t(sg.seeds)));
+  st.seg_reused.assign(st.seg_rows.size(), std::vector<bool>(std::size_t(sg.seeds), false));
+  std::size_t reused = 0;
   for (std::size_t j = 0; j < st.seg_rows.size(); ++j)
     for (int k = 0; k < sg.seeds; ++k) {
       const Setting& setting = st.settings[st.seg_rows[j]];
+      const int seed = sg.first_seed + k;
+      if (std::optional<SegregationRun> r = load_run(run_file(st, setting, seed), setting, seed, sg.duration)) {
+        st.seg_runs[j][std::size_t(k)] = std::move(*r);
+        st.seg_reused[j][std::size_t(k)] = true;
+        ++reused;
+      }
+    }
+  if (reused && st.o.progress)
+    std::fprintf(stderr, "accuracy: segregation stage: %zu of %zu runs kept in %s/%s, reused\n", reused,
+                 st.seg_rows.size() * std::size_t(sg.seeds), st.out.string().c_str(), kRunsFolder);
+}
+
+// The segregation runs not kept yet: seed k's packed state and noise, at
+// each chosen setting; each is kept as soon as it ends.
+void add_segregation_jobs(Study& st, std::vector<Job>& jobs) {
+  const SegregationStage& sg = st.o.segregation;
+  double cpu = 0;
+  std::size_t todo = 0;
+  for (std::size_t j = 0; j < st.seg_rows.size(); ++j)
+    for (int k = 0; k < sg.seeds; ++k) {
+      if (st.seg_reused[j][std::size_t(k)]) continue;
+      const Setting& setting = st.settings[st.seg_rows[j]];
+      cpu += st.ms[st.seg_rows[j]].cost.wall_per_sim_s * sg.duration;
+      ++todo;
       jobs.push_back({[&st, &setting, &sg, j, k]() {
                         Model m = st.scene_model;
                         m.seed = std::uint64_t(sg.first_seed + k);
-                        st.seg_runs[j][std::size_t(k)] =
-                            measure_segregation_run(setting, m, st.packed.at(m.seed), sg.duration, st.guard);
+                        SegregationRun& r = st.seg_runs[j][std::size_t(k)];
+                        r = measure_segregation_run(setting, m, st.packed.at(m.seed), sg.duration, st.guard);
+                        keep_run(run_file(st, setting, int(m.seed)), setting, int(m.seed), sg.duration, r);
                       },
                       "segregation seed " + std::to_string(sg.first_seed + k) + " " + setting.label()});
     }
-  if (!st.seg_rows.empty() && st.o.progress) {
-    double cpu = 0;
-    for (std::size_t i : st.seg_rows) cpu += st.ms[i].cost.wall_per_sim_s * sg.duration * sg.seeds;
-    std::fprintf(stderr, "accuracy: segregation stage, %zu settings x %d seeds x %g s: about %.2g CPU hours\n",
-                 st.seg_rows.size(), sg.seeds, sg.duration, cpu / 3600);
-  }
+  if (todo && st.o.progress)
+    std::fprintf(stderr, "accuracy: segregation stage, %zu settings x %d seeds x %g s, %zu of %zu runs to go: about %.2g CPU hours\n",
+                 st.seg_rows.size(), sg.seeds, sg.duration, todo, st.seg_rows.size() * std::size_t(sg.seeds), cpu / 3600);
 }
 
 // Row i's deterministic cases and its ensemble runs.
@@ -261,7 +379,12 @@ void measure_the_rest(Study& st) {
     }
   };
   if (o.statistical) add_seeds(1, o.stat.seeds);
-  if (!st.seg_rows.empty()) add_seeds(sg.first_seed, sg.seeds);
+  load_kept_runs(st);
+  for (int k = 0; k < sg.seeds && !st.seg_rows.empty(); ++k) {
+    bool needed = false;  // a seed whose runs are all kept needs no packing
+    for (std::size_t j = 0; j < st.seg_rows.size(); ++j) needed = needed || !st.seg_reused[j][std::size_t(k)];
+    if (needed) add_seeds(sg.first_seed + k, 1);
+  }
   st.stat_runs.assign(st.settings.size(), std::vector<StatRun>(std::size_t(o.stat.seeds)));
   std::vector<Job> jobs;
   add_segregation_jobs(st, jobs);
@@ -329,9 +452,22 @@ int accuracy_command(const AccuracyOptions& o) {
   };
   // Input checks before any work.
   Study st(o, o.out.empty() ? fs::path("runs/accuracy") : fs::path(o.out));
+  // A folder that holds a segregation stage of the same scene and length
+  // is continued (above); a --force run over anything else starts afresh.
+  const bool staged = !o.segregation.settings.empty();
+  const nlohmann::ordered_json identity = stage_identity(o);
+  const FolderState folder_was = folder_state(st.out, identity);
+  const bool continuing = staged && folder_was == FolderState::SameStage;
   try {
-    st.scene = load_for_output(o.scenario, o.overrides, st.out, o.force, /*out_given=*/!o.out.empty(),
-                               ResourceOptions{1, {}, /*runs=*/false, 0});
+    try {
+      st.scene = load_for_output(o.scenario, o.overrides, st.out, o.force || continuing, /*out_given=*/!o.out.empty(),
+                                 ResourceOptions{1, {}, /*runs=*/false, 0});
+    } catch (const ScenarioError& e) {
+      if (staged && folder_was == FolderState::Other && fs::exists(st.out / kIdentityFile))
+        throw ScenarioError(std::string(e.what()) + "; its segregation runs (" + kRunsFolder +
+                            "/) are of another scenario, --set or --segregation-time, so they cannot be continued");
+      throw;
+    }
   } catch (const ScenarioError& e) {
     return bad(e.what());
   }
@@ -341,6 +477,16 @@ int accuracy_command(const AccuracyOptions& o) {
   if (const std::string why = make_settings(st); !why.empty()) return bad(why);
   try {
     fs::create_directories(st.out);
+    if (!continuing) {  // a --force run: kept runs of another stage must not be taken for this one's
+      fs::remove_all(st.out / kRunsFolder);
+      fs::remove(st.out / kIdentityFile);
+    }
+    if (staged) {
+      fs::create_directories(st.out / kRunsFolder);
+      nlohmann::ordered_json id;
+      id["identity"] = identity;
+      write_json_atomically(st.out / kIdentityFile, id);
+    }
     st.ms.resize(st.settings.size());
     for (std::size_t i = 0; i < st.settings.size(); ++i) st.ms[i].setting = st.settings[i];
     measure_costs(st);

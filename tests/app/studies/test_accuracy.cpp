@@ -609,6 +609,76 @@ TEST(AccuracyCommand, SegregationStageMatchesARunAndItsAnalysis) {
   fs::remove_all(out);
 }
 
+// The same command on the same folder continues the segregation stage: a
+// kept run is reused, a missing or unreadable one is run again and gives
+// the same numbers (the same initial state and noise); another run length
+// on that folder is refused before any work, and --force starts afresh.
+TEST(AccuracyCommand, SegregationStageContinuesOnTheSameFolder) {
+  namespace fs = std::filesystem;
+  const fs::path out = fresh_dir("accuracy_continue");
+  const std::string base = std::string(TRAYSEG_BINARY) + " accuracy --scenario " + kStripes + " --out " + out.string() +
+                           " --reference-dt 2.5e-5 5e-5 --box2d-dt 1e-3 --box2d-iterations 8 --box2d-substeps 1"
+                           " --no-lammps --no-statistical --cost-seconds 0.05 --phases 2"
+                           " --segregation reference:2.5e-5 reference:5e-5 --segregation-seeds 2 --segregation-first-seed 3";
+  const std::string cmd = base + " --segregation-time 0.3 2>&1; echo rc=$?";
+  auto runs_without_wall = [&]() {  // segregation.csv rows without the wall time column
+    std::ifstream f(out / "segregation.csv");
+    std::vector<std::string> rows;
+    std::string line;
+    while (std::getline(f, line)) {
+      std::vector<std::string> c;
+      std::stringstream ss(line);
+      std::string cell;
+      while (std::getline(ss, cell, ',')) c.push_back(cell);
+      if (c.size() > 7) c.erase(c.begin() + 7);
+      std::string joined;
+      for (const std::string& x : c) joined += x + ",";
+      rows.push_back(joined);
+    }
+    return rows;
+  };
+  const std::string first = run_capture(cmd);
+  ASSERT_NE(first.find("rc=0"), std::string::npos) << first;
+  EXPECT_NE(first.find("4 of 4 runs to go"), std::string::npos) << first;
+  const fs::path kept = out / "segregation_runs";
+  EXPECT_TRUE(fs::exists(out / "accuracy.json"));
+  for (const char* f : {"reference_dt_2.5e-05_seed3.json", "reference_dt_2.5e-05_seed4.json",
+                        "reference_dt_5e-05_seed3.json", "reference_dt_5e-05_seed4.json"})
+    EXPECT_TRUE(fs::exists(kept / f)) << f;
+  const std::vector<std::string> before = runs_without_wall();
+  ASSERT_EQ(before.size(), 5u);
+  // One run lost, one cut in half: both run again, the other two reused.
+  fs::remove(kept / "reference_dt_5e-05_seed4.json");
+  {
+    std::stringstream whole;
+    whole << std::ifstream(kept / "reference_dt_2.5e-05_seed3.json").rdbuf();
+    std::ofstream(kept / "reference_dt_2.5e-05_seed3.json") << whole.str().substr(0, whole.str().size() / 2);
+  }
+  const std::string again = run_capture(cmd);
+  ASSERT_NE(again.find("rc=0"), std::string::npos) << again;
+  EXPECT_NE(again.find("2 of 4 runs kept"), std::string::npos) << again;
+  EXPECT_NE(again.find("2 of 4 runs to go"), std::string::npos) << again;
+  EXPECT_NE(again.find("cannot be read"), std::string::npos) << again;
+  EXPECT_EQ(runs_without_wall(), before);
+  // All kept: nothing runs.
+  const std::string third = run_capture(cmd);
+  ASSERT_NE(third.find("rc=0"), std::string::npos) << third;
+  EXPECT_NE(third.find("4 of 4 runs kept"), std::string::npos) << third;
+  EXPECT_EQ(third.find("runs to go"), std::string::npos) << third;
+  EXPECT_EQ(runs_without_wall(), before);
+  // Another run length: refused before any work, the kept runs untouched.
+  const std::string other = run_capture(base + " --segregation-time 0.2 2>&1; echo rc=$?");
+  EXPECT_NE(other.find("rc=2"), std::string::npos) << other;
+  EXPECT_NE(other.find("cannot be continued"), std::string::npos) << other;
+  EXPECT_EQ(other.find("accuracy: "), std::string::npos) << other;
+  EXPECT_TRUE(fs::exists(kept / "reference_dt_5e-05_seed4.json"));
+  // With --force it starts afresh: no run of the 0.3 s stage is reused.
+  const std::string forced = run_capture(base + " --segregation-time 0.2 --force 2>&1; echo rc=$?");
+  ASSERT_NE(forced.find("rc=0"), std::string::npos) << forced;
+  EXPECT_NE(forced.find("4 of 4 runs to go"), std::string::npos) << forced;
+  fs::remove_all(out);
+}
+
 TEST(AccuracyCommand, RefusesSegregationSettingsItDoesNotSweep) {
   const std::filesystem::path never = fresh_dir("accuracy_never");
   for (const char* spec : {"box2d:1e-3:2:1", "reference:6e-6", "lammps:6e-6", "reference:abc"}) {
