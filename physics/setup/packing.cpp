@@ -15,6 +15,8 @@ namespace {
 
 // Requests up to this area fraction (margin included) go to the soft stage first (1).
 constexpr double kSoftStageLimit = 0.80;
+// Side of the tiles by which a large soft stage renumbers the discs (cm).
+constexpr double kTile = 4.0;
 
 struct Packer {
   const PackingRequest& rq;
@@ -125,6 +127,57 @@ struct Packer {
   }
 };
 
+// Stage 1 from the placed discs of `p`, the radii scaled by `s` (1) to
+// begin with: grow by 1% per stage, relaxing after each; true if it ends
+// overlap-free at the true radii.
+bool soft_growth(Packer& p, double s, std::uint64_t& iterations) {
+  const double tol_grow = 0.02;  // overlap / D tolerated while growing
+  while (true) {
+    for (std::size_t i = 0; i < p.n; ++i) p.r[i] = p.held(i) ? p.r_true[i] : s * p.r_true[i];
+    p.rebuild();
+    const bool last = s >= 1.0;
+    if (!p.relax(last ? 0.0 : tol_grow, last ? 200000 : 20000, iterations)) return false;
+    if (last) return true;
+    s = std::min(1.0, s * 1.01);  // grow by 1% in radius per stage
+  }
+}
+
+// The discs in order of the kTile tiles their centres are in (rows of
+// tiles along x, then up in y; index order within a tile): order[k] is the
+// index of the k-th. A counting sort, O(n + tiles).
+std::vector<std::uint32_t> tile_order(const std::vector<double>& x, const std::vector<double>& y, double Lx,
+                                      double Ly) {
+  const std::size_t n = x.size();
+  const std::size_t ntx = std::max<std::size_t>(1, std::size_t(std::ceil(Lx / kTile)));
+  const std::size_t nty = std::max<std::size_t>(1, std::size_t(std::ceil(Ly / kTile)));
+  auto tile = [&](std::size_t i) {
+    const std::size_t tx = std::min(ntx - 1, std::size_t(std::max(0.0, x[i]) / kTile));
+    const std::size_t ty = std::min(nty - 1, std::size_t(std::max(0.0, y[i]) / kTile));
+    return ty * ntx + tx;
+  };
+  std::vector<std::uint32_t> start(ntx * nty + 1, 0), order(n);
+  for (std::size_t i = 0; i < n; ++i) ++start[tile(i) + 1];
+  for (std::size_t t = 0; t + 1 < start.size(); ++t) start[t + 1] += start[t];
+  for (std::size_t i = 0; i < n; ++i) order[start[tile(i)]++] = std::uint32_t(i);
+  return order;
+}
+
+// The request with its discs renumbered: disc k of the result is disc order[k] of rq.
+PackingRequest renumbered(const PackingRequest& rq, const std::vector<std::uint32_t>& order) {
+  PackingRequest q = rq;
+  auto apply = [&](auto& to, const auto& from) {
+    if (from.empty()) return;
+    for (std::size_t k = 0; k < order.size(); ++k) to[k] = from[order[k]];
+  };
+  apply(q.diameter, rq.diameter);
+  apply(q.ylo, rq.ylo);
+  apply(q.yhi, rq.yhi);
+  apply(q.fixed, rq.fixed);
+  apply(q.x_fixed, rq.x_fixed);
+  apply(q.y_fixed, rq.y_fixed);
+  return q;
+}
+
 }  // namespace
 
 PackingResult pack_discs(const PackingRequest& rq) {
@@ -158,14 +211,22 @@ PackingResult pack_discs(const PackingRequest& rq) {
       p.y[i] = hi > lo ? lo + u.y * (hi - lo) : 0.5 * (rq.ylo[i] + rq.yhi[i]);
       if (p.held(i)) { p.x[i] = rq.x_fixed[i]; p.y[i] = rq.y_fixed[i]; }
     }
-    const double tol_grow = 0.02;  // overlap / D tolerated while growing
-    while (true) {
-      for (std::size_t i = 0; i < n; ++i) p.r[i] = p.held(i) ? p.r_true[i] : s * p.r_true[i];
-      p.rebuild();
-      const bool last = s >= 1.0;
-      if (!p.relax(last ? 0.0 : tol_grow, last ? 200000 : 20000, res.iterations)) break;
-      if (last) { packed = true; break; }
-      s = std::min(1.0, s * 1.01);  // grow by 1% in radius per stage
+    if (n >= rq.renumber_from) {
+      // Neighbours in memory as on the tray (PackingRequest::renumber_from).
+      const std::vector<std::uint32_t> order = tile_order(p.x, p.y, rq.Lx, rq.Ly);
+      const PackingRequest tiled = renumbered(rq, order);
+      Packer q(tiled);
+      for (std::size_t k = 0; k < n; ++k) {
+        q.x[k] = p.x[order[k]];
+        q.y[k] = p.y[order[k]];
+      }
+      packed = soft_growth(q, s, res.iterations);
+      for (std::size_t k = 0; k < n; ++k) {
+        p.x[order[k]] = q.x[k];
+        p.y[order[k]] = q.y[k];
+      }
+    } else {
+      packed = soft_growth(p, s, res.iterations);
     }
   }
   // Stage 2 (denser, or if stage 1 jammed): hard-disc growth by event-driven

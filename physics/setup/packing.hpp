@@ -68,6 +68,18 @@ struct PackingRequest {
   // the soft stage handles them (total area fraction up to 0.80).
   std::vector<std::uint8_t> fixed;   // empty, or one entry per disc: 1 = held
   std::vector<double> x_fixed, y_fixed;  // centres of the held discs (cm); others' entries unused
+  // From this many discs on (discs), the soft stage works on the discs
+  // renumbered by 4 cm tiles of their start positions, so that neighbours
+  // on the tray are near in memory; the result is in the caller's
+  // numbering. The start positions are numbered at random, so a large
+  // tray's neighbours are otherwise cache misses. The renumbered sums run
+  // in another order, so the packing differs in its bits (it is as random
+  // and as dense): below the threshold the index order is kept, and every
+  // scene of this project (at most ~16,000 discs) packs as it always did.
+  // Measured on the bench scene, CPU s of one thread: 999,451 discs in
+  // 135 s renumbered against 266 s; 99,251 discs in 10.6 s against 12.9 s
+  // (docs/speed.md).
+  std::size_t renumber_from = 200000;
 };
 
 struct PackingResult {

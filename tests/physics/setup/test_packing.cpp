@@ -114,6 +114,46 @@ TEST(Packing, AboveRandomJammingStaysMixed) {
   EXPECT_GT(worst_cell_share(a, 1, s.Lx, s.Ly), 0.5);
 }
 
+// Large requests are packed renumbered by tiles (PackingRequest::renumber_from);
+// forced on for a bench-sized tray with two discs held in place, the result
+// is in the caller's numbering: overlap-free at each disc's own diameter,
+// the held discs where they were put, reproducible, and a packing of its
+// own (its sums run in another order).
+TEST(Packing, RenumberedByTilesIsInTheCallersNumbering) {
+  PackingRequest rq;
+  for (int i = 0; i < 306; ++i) rq.diameter.push_back(1.0);
+  for (int i = 0; i < 687; ++i) rq.diameter.push_back(0.45 + 0.05 * (i % 10));
+  const std::size_t n = rq.diameter.size();
+  rq.ylo.assign(n, 0.0);
+  rq.yhi.assign(n, rq.Ly);
+  rq.fixed.assign(n, 0);
+  rq.x_fixed.assign(n, 0.0);
+  rq.y_fixed.assign(n, 0.0);
+  for (std::size_t i : {std::size_t(5), std::size_t(700)}) {
+    rq.fixed[i] = 1;
+    rq.x_fixed[i] = i == 5 ? 10.0 : 30.5;
+    rq.y_fixed[i] = i == 5 ? 10.0 : 3.0;
+  }
+  const PackingResult plain = pack_discs(rq);
+  rq.renumber_from = 0;
+  const PackingResult a = pack_discs(rq), b = pack_discs(rq);
+  ASSERT_TRUE(a.ok) << a.message;
+  ASSERT_TRUE(plain.ok) << plain.message;
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_NE(a.x, plain.x);
+  DiscState d;
+  d.resize(n);
+  d.x = a.x;
+  d.y = a.y;
+  d.diameter = rq.diameter;
+  EXPECT_LT(worst_overlap(d, rq.Lx, rq.Ly), 0.0);
+  EXPECT_EQ(a.x[5], 10.0);
+  EXPECT_EQ(a.y[5], 10.0);
+  EXPECT_EQ(a.x[700], 30.5);
+  EXPECT_EQ(a.y[700], 3.0);
+}
+
 // A request above close packing fails, quickly, and says how far it got.
 TEST(Packing, ImpossibleRequestReportsTheFractionReached) {
   PackingRequest rq;
