@@ -215,16 +215,21 @@ PackingResult pack_discs(const PackingRequest& rq) {
       // Neighbours in memory as on the tray (PackingRequest::renumber_from).
       const std::vector<std::uint32_t> order = tile_order(p.x, p.y, rq.Lx, rq.Ly);
       const PackingRequest tiled = renumbered(rq, order);
-      Packer q(tiled);
-      for (std::size_t k = 0; k < n; ++k) {
-        q.x[k] = p.x[order[k]];
-        q.y[k] = p.y[order[k]];
+      // p's work arrays wait unused meanwhile: their memory goes to q's.
+      for (std::vector<double>* a : {&p.vx, &p.vy, &p.fx, &p.fy, &p.r}) std::vector<double>().swap(*a);
+      {
+        Packer q(tiled);
+        for (std::size_t k = 0; k < n; ++k) {
+          q.x[k] = p.x[order[k]];
+          q.y[k] = p.y[order[k]];
+        }
+        packed = soft_growth(q, s, res.iterations);
+        for (std::size_t k = 0; k < n; ++k) {
+          p.x[order[k]] = q.x[k];
+          p.y[order[k]] = q.y[k];
+        }
       }
-      packed = soft_growth(q, s, res.iterations);
-      for (std::size_t k = 0; k < n; ++k) {
-        p.x[order[k]] = q.x[k];
-        p.y[order[k]] = q.y[k];
-      }
+      for (std::vector<double>* a : {&p.vx, &p.vy, &p.fx, &p.fy, &p.r}) a->assign(n, 0.0);
     } else {
       packed = soft_growth(p, s, res.iterations);
     }
