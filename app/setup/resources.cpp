@@ -1,6 +1,7 @@
 #include "app/setup/resources.hpp"
 
 #include "physics/model/constants.hpp"
+#include "physics/setup/packing.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -40,8 +41,11 @@ constexpr double kBox2DBytesPerDisc = 1040;
 // The packing per disc, the initial state included (bytes), from the
 // probe: 215-222 B for the soft stage (stripes, 15880 to 254081 discs);
 // 342 B at 0.82 (5024 discs) and 484 B at 0.88 (glass, 4307 discs) for
-// the event-driven stage, whose tables shrink per disc as N grows.
-constexpr double kPackBytesPerDisc = 220, kDensePackBytesPerDisc = 500;
+// the event-driven stage, whose tables shrink per disc as N grows. The
+// soft stage renumbered by tiles (PackingRequest::renumber_from) holds a
+// renumbered copy: 35 B per disc more (maximum resident set of the
+// packing alone, 297,751 discs: 63,968 kB against 53,688 kB).
+constexpr double kPackBytesPerDisc = 220, kTiledPackBytesPerDisc = 255, kDensePackBytesPerDisc = 500;
 // Reading a dump (init.kind = "file") holds every frame: per byte of the
 // file (bytes / byte). A 20-frame dump of 63520 discs (105.6 MB) peaked at
 // 130260 kB, 57 MB above the base: 0.56.
@@ -57,9 +61,15 @@ constexpr double kMemoryShare = 0.8;
 // seconds = kPackSeconds * (N / 1000)^kPackExponent, fitted to the
 // summary.json init_wall_time of the runs above (tray 40 f x 20 f cm, f =
 // 1, 4, 8, 16): 0.117 s for 993 discs, 3.18 s for 15880, 15.2 s for 63520,
-// 83.9 s for 254081 (the time grows faster than N: FIRE needs more
-// iterations on larger trays).
+// 83.9 s for 254081. The time grows faster than N not by FIRE's
+// iterations (3514 for 993 discs, 4018 for 99,251, 3910 for 999,451) but
+// by cache misses: the discs are numbered at random. From
+// PackingRequest::renumber_from discs on, the packer renumbers them by
+// tiles: seconds = kTiledPackSeconds * (N / 1e6)^kTiledPackExponent, from
+// the CPU time of one thread on the bench scene: 30.5 s for 297,751
+// discs, 135 s for 999,451 (2026-12-22, docs/speed.md).
 constexpr double kPackSeconds = 0.12, kPackExponent = 1.19;
+constexpr double kTiledPackSeconds = 135, kTiledPackExponent = 1.23;
 // The event-driven stage above 0.80, per disc (s), timed around
 // build_initial_state: 0.82 (big 0.40, small 0.42): 4.5 s for 1256 discs,
 // 18.1 s for 5024; 0.85 (with init.max_overlap = 0.02): 5.6 s for 1216;
@@ -162,8 +172,10 @@ ResourceEstimate estimate_resources(const Scenario& s, const ResourceOptions& o)
     const double phi = s.init_kind == "layers" ? 2 * std::max(fb, fs) : fb + fs;  // of the densest band
     const double n = e.discs;
     if (phi <= 0.80) {
-      pack_bytes = kPackBytesPerDisc * n;
-      e.pack_seconds = kPackSeconds * std::pow(std::max(n, 1.0) / 1000, kPackExponent);
+      pack_bytes = (n >= double(PackingRequest{}.renumber_from) ? kTiledPackBytesPerDisc : kPackBytesPerDisc) * n;
+      e.pack_seconds = n >= double(PackingRequest{}.renumber_from)
+                           ? kTiledPackSeconds * std::pow(n / 1e6, kTiledPackExponent)
+                           : kPackSeconds * std::pow(std::max(n, 1.0) / 1000, kPackExponent);
     } else {
       pack_bytes = kDensePackBytesPerDisc * n;
       e.pack_seconds = (phi <= 0.85 ? kDensePackSecondsPerDisc : kGlassPackSecondsPerDisc) * n;
