@@ -9,6 +9,7 @@
 #include <toml++/toml.h>
 
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace trayseg {
@@ -44,6 +45,17 @@ void write_json_atomically(const fs::path& file, const nlohmann::ordered_json& j
   const fs::path tmp = file.string() + ".tmp";
   write_text_file(tmp, j.dump(2) + "\n");
   fs::rename(tmp, file);
+}
+
+nlohmann::ordered_json input_identity(const std::string& scenario_file, const std::vector<std::string>& overrides) {
+  std::ifstream in(scenario_file);
+  std::stringstream text;
+  text << in.rdbuf();
+  nlohmann::ordered_json j;
+  j["scenario"] = scenario_file;
+  j["scenario_text"] = text.str();
+  j["set"] = overrides;
+  return j;
 }
 
 void write_text_file(const fs::path& file, const std::string& text) {

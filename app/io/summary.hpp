@@ -20,6 +20,12 @@ nlohmann::ordered_json versions_json();
 // Throws std::runtime_error naming the file when the write fails.
 void write_json_atomically(const std::filesystem::path& file, const nlohmann::ordered_json& j);
 
+// What identifies a study's inputs in the JSON state of its folder (sweep.json,
+// accuracy.json), so that the same command on the same folder continues it:
+// {"scenario": the file as given, "scenario_text": its text ("" if it cannot
+// be read), "set": the --set items}. Callers add their own keys.
+nlohmann::ordered_json input_identity(const std::string& scenario_file, const std::vector<std::string>& overrides);
+
 // Writes text to FILE, checking the write; throws std::runtime_error naming it.
 void write_text_file(const std::filesystem::path& file, const std::string& text);
 

@@ -23,7 +23,6 @@
 #include <iostream>
 #include <map>
 #include <optional>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -207,13 +206,7 @@ const char* const kRunsFolder = "segregation_runs";
 // What decides a segregation run besides its setting and seed: the
 // scenario (path and text), its overrides and the run length.
 nlohmann::ordered_json stage_identity(const AccuracyOptions& o) {
-  std::ifstream sf(o.scenario);
-  std::stringstream text;
-  text << sf.rdbuf();
-  nlohmann::ordered_json j;
-  j["scenario"] = o.scenario;
-  j["scenario_text"] = text.str();
-  j["set"] = o.overrides;
+  nlohmann::ordered_json j = input_identity(o.scenario, o.overrides);
   j["segregation_time"] = o.segregation.duration;
   return j;
 }

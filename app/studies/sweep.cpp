@@ -330,12 +330,7 @@ Plan plan_sweep(const SweepOptions& o) {
   if (accepted == 0) throw ScenarioError(first_error + " (and every other point is refused too)");
   for (const Point& p : plan.pts)
     if (!p.refused.empty()) std::cerr << "warning: sweep point " << p.name << " is refused: " << p.refused << "\n";
-  std::ifstream sf(o.scenario);
-  std::stringstream text;
-  text << sf.rdbuf();
-  plan.identity["scenario"] = o.scenario;
-  plan.identity["scenario_text"] = text.str();
-  plan.identity["set"] = o.overrides;
+  plan.identity = input_identity(o.scenario, o.overrides);
   plan.identity["grid"] = o.grid;
   plan.identity["video"] = o.video;
   if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out))) {
