@@ -172,10 +172,10 @@ ResourceEstimate estimate_resources(const Scenario& s, const ResourceOptions& o)
     const double phi = s.init_kind == "layers" ? 2 * std::max(fb, fs) : fb + fs;  // of the densest band
     const double n = e.discs;
     if (phi <= 0.80) {
-      pack_bytes = (n >= double(PackingRequest{}.renumber_from) ? kTiledPackBytesPerDisc : kPackBytesPerDisc) * n;
-      e.pack_seconds = n >= double(PackingRequest{}.renumber_from)
-                           ? kTiledPackSeconds * std::pow(n / 1e6, kTiledPackExponent)
-                           : kPackSeconds * std::pow(std::max(n, 1.0) / 1000, kPackExponent);
+      const bool tiled = n >= double(PackingRequest{}.renumber_from);  // the packer renumbers by tiles
+      pack_bytes = (tiled ? kTiledPackBytesPerDisc : kPackBytesPerDisc) * n;
+      e.pack_seconds = tiled ? kTiledPackSeconds * std::pow(n / 1e6, kTiledPackExponent)
+                             : kPackSeconds * std::pow(std::max(n, 1.0) / 1000, kPackExponent);
     } else {
       pack_bytes = kDensePackBytesPerDisc * n;
       e.pack_seconds = (phi <= 0.85 ? kDensePackSecondsPerDisc : kGlassPackSecondsPerDisc) * n;
