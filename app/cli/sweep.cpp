@@ -17,6 +17,9 @@ Subcommand add_sweep(CLI::App& app) {
   c->add_option("--grid", o->grid, "an axis: key=v1,v2,... (repeatable; the first is horizontal)")->required();
   add_out_option(c, o->out, "output folder (default runs/sweep_<scenario name>); "
                                  "the same command on the same folder resumes");
+  c->add_option("--from", o->from,
+                "a completed sweep's folder: each point continues that sweep's point with the same grid "
+                "values from its last frame (give another --set run.seed)");
   c->add_option("--set", o->overrides, "override a scenario key for every point: key=value");
   c->add_option("--jobs", o->jobs, "runs at once, one thread each (0 = all cores)")->check(int_range(0, 1024));
   c->add_flag("--video", o->video, "a video.mp4 per point (default: none)");

@@ -4,8 +4,10 @@
 #include "physics/model/noise.hpp"
 #include "physics/setup/packing.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <tuple>
 
 namespace trayseg {
 
@@ -40,6 +42,20 @@ DiscState from_file(const Scenario& s) {
                         " x " + std::to_string(f.Ly) + " cm, the scenario's " + std::to_string(s.Lx) +
                         " x " + std::to_string(s.Ly) + " cm");
   DiscState d = f.discs;
+  // An area fraction or count the scenario gives (its own keys, when a run
+  // of it is continued) must be the dump's: the dump gives the discs.
+  for (const auto& [sp, name, type] : {std::tuple{&s.big, "big", 0}, std::tuple{&s.small, "small", 1}}) {
+    if (!sp->area_fraction && !sp->count) continue;
+    const std::int64_t want = species_count(*sp, s.Lx, s.Ly);
+    const auto have = std::int64_t(std::count(d.species.begin(), d.species.end(), type));
+    if (want != have)
+      throw ScenarioError(s.where() + ": key 'species." + name + (sp->count ? ".count" : ".area_fraction") +
+                          "' = " + (sp->count ? std::to_string(*sp->count) : toml_number(*sp->area_fraction)) +
+                          " gives " + std::to_string(want) + " " + name + " discs on this tray, the dump (" +
+                          p.string() + ", frame " + std::to_string(k) + ") holds " + std::to_string(have) +
+                          "; with init.kind = \"file\" the dump gives the discs: leave the key out or give "
+                          "the dump's");
+  }
   for (std::size_t i = 0; i < d.size(); ++i) {
     d.x[i] = std::fmod(d.x[i], s.Lx);
     if (d.x[i] < 0) d.x[i] += s.Lx;

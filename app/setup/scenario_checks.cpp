@@ -61,15 +61,11 @@ void default_area_fractions(Scenario& s) {
 void check_species(const Scenario& s, const SpeciesSpec& sp, const std::string& name,
                    const std::string& where) {
   const std::string key = "species." + name;
-  if (s.init_kind == "file") {
-    if (sp.area_fraction || sp.count)
-      throw ScenarioError(where + ": key '" + key +
-                          (sp.count ? ".count" : ".area_fraction") +
-                          "': not allowed with init.kind = \"file\" (the dump gives the discs)");
-    return;
-  }
   if (sp.area_fraction && sp.count)
     throw ScenarioError(where + ": [" + key + "]: give exactly one of area_fraction or count (both are set)");
+  // With a dump the dump gives the discs; an area fraction or count, if
+  // given, is checked against it when it is read (initial_state.cpp).
+  if (s.init_kind == "file") return;
   if (sp.diameter_sd * 3 >= sp.diameter)
     throw ScenarioError(where + ": key '" + key + ".diameter_sd' = " + toml_number(sp.diameter_sd) +
                         ": must be below diameter / 3 = " + toml_number(sp.diameter / 3) +

@@ -44,7 +44,8 @@ struct Axis {
 
 struct Point {
   std::vector<std::size_t> index;  // per axis
-  std::vector<std::string> sets;   // key=value of this point
+  std::vector<std::string> sets;   // key=value of this point (the grid's values)
+  std::vector<std::string> run_sets;  // key=value its run gets (sets, or with --from the continuation's)
   std::string name;                // pNNN
   std::string refused;             // why the scenario check refuses it ("" = accepted)
 };
@@ -92,6 +93,7 @@ std::vector<Point> make_points(const std::vector<Axis>& axes) {
       pts[i].index.push_back(v);
       pts[i].sets.push_back(a.key + "=" + a.values[v]);
     }
+    pts[i].run_sets = pts[i].sets;
     char buf[24];  // "p" + up to 20 digits
     std::snprintf(buf, sizeof buf, "p%03zu", i);
     pts[i].name = buf;
@@ -294,6 +296,83 @@ void write_montage(const fs::path& file, const std::vector<Axis>& axes, const st
   write_png(file.string(), img);
 }
 
+// --from: each point continues the completed point of the sweep in
+// o.from with the same grid values, from its last frame (init.kind =
+// "file", init.file = that point's folder). Its area fractions must then
+// be the dump's (initial_state.cpp checks), and grid keys init.* label the
+// point without reaching its run. A grid value the previous sweep has no
+// completed point for is bad input; one it refused is refused here too.
+void continue_from(const SweepOptions& o, std::vector<Point>& pts) {
+  const fs::path from(o.from);
+  nlohmann::json old;
+  try {
+    std::ifstream f(from / "sweep.json");
+    if (!f) throw std::runtime_error("no sweep.json");
+    old = nlohmann::json::parse(f);
+  } catch (const std::exception&) {
+    throw ScenarioError("--from " + from.string() + ": holds no sweep.json of a sweep; give the folder of a sweep");
+  }
+  const auto value_of = [](const std::string& kv) { return kv.substr(kv.find('=') + 1); };
+  const auto key_of = [](const std::string& kv) { return kv.substr(0, kv.find('=')); };
+  // The same value: the same text, or the same number ("0.4" and "0.40").
+  const auto same = [](const std::string& a, const std::string& b) {
+    if (a == b) return true;
+    char *ea = nullptr, *eb = nullptr;
+    const double x = std::strtod(a.c_str(), &ea), y = std::strtod(b.c_str(), &eb);
+    return ea != a.c_str() && *ea == 0 && eb != b.c_str() && *eb == 0 && x == y;
+  };
+  const Scenario here = load_scenario(o.scenario, o.overrides, nullptr, /*check_files=*/false);
+  const nlohmann::json old_points = old.value("points", nlohmann::json::array());
+  for (Point& p : pts) {
+    const nlohmann::json* match = nullptr;
+    for (const auto& q : old_points) {
+      const auto qs = q.value("set", std::vector<std::string>());
+      const bool all = std::all_of(p.sets.begin(), p.sets.end(), [&](const std::string& kv) {
+        return std::any_of(qs.begin(), qs.end(), [&](const std::string& x) {
+          return key_of(x) == key_of(kv) && same(value_of(x), value_of(kv));
+        });
+      });
+      if (all) { match = &q; break; }
+    }
+    std::string where;
+    for (const auto& kv : p.sets) where += (where.empty() ? "" : ", ") + kv;
+    if (!match)
+      throw ScenarioError("--from " + from.string() + ": its sweep has no point with " + where +
+                          "; give a --grid of values that sweep ran");
+    const std::string name = match->value("name", std::string());
+    if (!match->value("refused", std::string()).empty()) {
+      p.refused = "refused in the --from sweep (" + name + ")";
+      continue;
+    }
+    const fs::path dir = from / name;
+    const std::string status = point_status(dir);
+    if (status != "completed")
+      throw ScenarioError("--from " + from.string() + ": its point " + name + " (" + where + ") is " + status +
+                          ", not completed; complete that sweep first (its own command again) or leave the value "
+                          "out of --grid");
+    const Scenario prev = load_scenario((dir / "scenario.toml").string(), {}, nullptr, /*check_files=*/false);
+    if (prev.Lx != here.Lx || prev.Ly != here.Ly)
+      throw ScenarioError("--from " + from.string() + ": its point " + name + " has a " + toml_number(prev.Lx) +
+                          " x " + toml_number(prev.Ly) + " cm tray, this sweep's is " + toml_number(here.Lx) +
+                          " x " + toml_number(here.Ly) + " cm");
+    const double periods = prev.duration * prev.frequency;
+    if (prev.amplitude > 0 && std::abs(periods - std::round(periods)) > 1e-6)
+      std::cerr << "warning: --from: " << name << " ended at " << toml_number(prev.duration) << " s, "
+                << short_number(periods) << " drive periods; point " << p.name
+                << " starts the drive at phase 0, so the tray's velocity jumps there\n";
+    p.run_sets.clear();
+    for (const auto& kv : p.sets)
+      if (key_of(kv).rfind("init.", 0) != 0) p.run_sets.push_back(kv);
+    p.run_sets.push_back("init.kind=\"file\"");
+    p.run_sets.push_back("init.file=\"" + fs::absolute(dir).lexically_normal().string() + "\"");
+    if (prev.seed == here.seed && std::none_of(p.sets.begin(), p.sets.end(), [&](const std::string& kv) {
+          return key_of(kv) == "run.seed";
+        }))
+      std::cerr << "warning: --from: point " << p.name << " continues " << name << " with its own run.seed "
+                << here.seed << ", so its noise repeats that run's from step 0; give another --set run.seed\n";
+  }
+}
+
 // The sweep checked before anything runs: its grid, its points and what
 // identifies it in sweep.json. Throws ScenarioError for bad input.
 struct Plan {
@@ -314,11 +393,13 @@ Plan plan_sweep(const SweepOptions& o) {
   // valid one by one but not together (an area fraction that cannot be
   // packed, say) is reported and left out; if every point is refused, so
   // is the sweep. A value wrong on its own (a typo) stops the sweep.
+  if (!o.from.empty()) continue_from(o, plan.pts);
   std::size_t accepted = 0;
   std::string first_error;
   for (Point& p : plan.pts) {
+    if (!p.refused.empty()) continue;  // refused in the --from sweep
     std::vector<std::string> ov = o.overrides;
-    ov.insert(ov.end(), p.sets.begin(), p.sets.end());
+    ov.insert(ov.end(), p.run_sets.begin(), p.run_sets.end());
     try {
       (void)load_scenario(o.scenario, ov);
       ++accepted;
@@ -333,6 +414,7 @@ Plan plan_sweep(const SweepOptions& o) {
   plan.identity = input_identity(o.scenario, o.overrides);
   plan.identity["grid"] = o.grid;
   plan.identity["video"] = o.video;
+  if (!o.from.empty()) plan.identity["from"] = fs::absolute(o.from).lexically_normal().string();
   if (fs::exists(out) && !(fs::is_directory(out) && fs::is_empty(out))) {
     std::ifstream f(out / "sweep.json");
     nlohmann::json old;
@@ -398,7 +480,7 @@ bool run_points(const SweepOptions& o, const Plan& plan, const std::string& self
       } else {
         args = {"run", o.scenario, "--out", dir.string(), "--threads", "1", "--no-progress", "--force"};
         for (const auto& ov : o.overrides) { args.push_back("--set"); args.push_back(ov); }
-        for (const auto& ov : pts[i].sets) { args.push_back("--set"); args.push_back(ov); }
+        for (const auto& ov : pts[i].run_sets) { args.push_back("--set"); args.push_back(ov); }
       }
       if (!o.video) args.push_back("--no-video");
       const pid_t pid = spawn_run(self_exe, args, out / "logs" / (pts[i].name + ".log"));

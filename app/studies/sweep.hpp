@@ -12,6 +12,13 @@
 // point's run is short enough to redo; its folder is overwritten). A folder
 // holding another sweep (another scenario, grid or --set) is refused.
 //
+// Continued: with --from PREV each point starts from the last frame of
+// PREV's completed point with the same grid values (init.kind = "file"),
+// for runs that were not stationary yet: tray time restarts at 0, at the
+// drive phase of a whole number of periods when PREV's runs ended on one.
+// Any subset of PREV's grid may be continued; give another run.seed, or
+// the noise repeats PREV's from its first step (warned).
+//
 // Classification of a point (documented rules, thresholds in SweepOptions;
 // phase_class below), from the dump frames of the last `window` seconds:
 //   order_cg coarse-grained segregation order parameter of the last frame
@@ -83,6 +90,7 @@ struct SweepOptions {
   std::string out;                     // output folder ("" = runs/sweep_<scenario name>)
   std::vector<std::string> overrides;  // key=value for every point
   std::vector<std::string> grid;       // key=v1,v2,...: the axes (first = horizontal)
+  std::string from;                    // a completed sweep's folder: each point continues its point ("" = none)
   int jobs = 0;                        // runs at once (runs; 0 = all cores)
   bool video = false;                  // video.mp4 per point (off: thumbnails come from the dumps)
   bool progress = true;                // progress lines on stderr (bool)

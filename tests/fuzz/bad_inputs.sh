@@ -75,6 +75,7 @@ file_scenario d11 f11.toml
 (ulimit -v 2000000; row "dump: announces 99999999 atoms, holds 1 (address space capped at 2 GB)" -- run f11.toml --out o)
 printf '%s1 1 0.5 10 10 0 0\n2 2 0.35 20 5 0 0\n' "$dump_head" > "$w/d12"; file_scenario d12 f12.toml
 row "init.frame beyond the last frame" -- run f12.toml --set init.frame=5 --out o
+row "dump: species.big.count is not the dump's (5 against 1)" -- run f12.toml --set species.big.count=5 --out o
 sed 's/^ITEM: BOX BOUNDS pp ff pp$/ITEM: BOX BOUNDS ff ff pp/' "$w/d12" > "$w/d13"; file_scenario d13 f13.toml
 row "dump: x not periodic (BOX BOUNDS ff ff pp)" -- run f13.toml --out o
 sed 's/^0 40$/0 4g0/' "$w/d12" > "$w/d14"; file_scenario d14 f14.toml

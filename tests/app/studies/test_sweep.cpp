@@ -2,6 +2,8 @@
 // binary: points, refusals, resuming, seed ensembles, the stroboscopic MSD.
 #include "tests/helpers.hpp"
 
+#include "app/io/dump.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -109,6 +111,63 @@ TEST(Sweep, StationarityAgreesWithAnalyzeAndFollowsTheWindow) {
   if (stationary) EXPECT_NEAR(std::stod(cell(rows, 1, "stationary_since")), st["since"].get<double>(), 1e-9);
   else EXPECT_EQ(cell(rows, 1, "stationary_since"), "nan");
   fs::remove_all(out);
+}
+
+// --from continues a sweep's points: each new point starts from the last
+// frame of the completed point with its grid values (any subset of that
+// grid), to the bit; values that sweep did not run, or a folder without a
+// sweep, are refused before any run. Continuing a run on its own scenario
+// file is allowed, its area fractions checked against the dump.
+TEST(Sweep, FromContinuesEachPointFromItsLastFrame) {
+  const fs::path first = fresh_dir("sweep_from_first"), next = fresh_dir("sweep_from_next");
+  const std::string common = "sweep " + kStripes + " --set run.duration=0.5 --set run.dt=4e-5 --window 0.5 "
+                             "--jobs 2 --no-progress --grid species.big.area_fraction=0.1 ";
+  ASSERT_EQ(run_binary(common + "--grid species.small.area_fraction=0.1,0.2 --out " + first.string()), 0);
+  // The second value only, written otherwise ("0.20"), with another seed.
+  ASSERT_EQ(run_binary(common + "--grid species.small.area_fraction=0.20 --set run.seed=7 --from " +
+                       first.string() + " --out " + next.string()), 0);
+  const std::vector<DumpFrame> before = read_dump((first / "p001" / "dump.lammpstrj").string());
+  const std::vector<DumpFrame> after = read_dump((next / "p000" / "dump.lammpstrj").string());
+  ASSERT_FALSE(before.empty());
+  ASSERT_FALSE(after.empty());
+  const DiscState& a = before.back().discs;
+  const DiscState& b = after.front().discs;
+  ASSERT_EQ(a.size(), b.size());
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.x[i], b.x[i]) << i;
+    ASSERT_EQ(a.y[i], b.y[i]) << i;
+    ASSERT_EQ(a.vx[i], b.vx[i]) << i;
+    ASSERT_EQ(a.vy[i], b.vy[i]) << i;
+    ASSERT_EQ(a.species[i], b.species[i]) << i;
+  }
+  EXPECT_EQ(after.front().time, 0.0);
+  EXPECT_NE(after.back().discs.x, b.x);  // it ran
+  const auto rows = read_csv_cells(next / "phase_diagram.csv");
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(cell(rows, 1, "species.small.area_fraction"), "0.20");
+  EXPECT_EQ(cell(rows, 1, "status"), "completed");
+  // Bad input, before any run: a value the first sweep did not run, a
+  // folder that holds no sweep, a point that is not completed.
+  const fs::path bad = test::fresh_dir("sweep_from_bad");
+  EXPECT_EQ(run_binary(common + "--grid species.small.area_fraction=0.3 --set run.seed=7 --from " +
+                       first.string() + " --out " + bad.string()), 2);
+  EXPECT_EQ(run_binary(common + "--grid species.small.area_fraction=0.1 --from " + (first / "p000").string() +
+                       " --out " + bad.string()), 2);
+  fs::remove(first / "p000" / "summary.json");
+  EXPECT_EQ(run_binary(common + "--grid species.small.area_fraction=0.1 --set run.seed=7 --from " +
+                       first.string() + " --out " + bad.string()), 2);
+  EXPECT_FALSE(fs::exists(bad));
+  // A run of the scene's own file from a dump: its area fractions must be
+  // the dump's (0.1 and 0.2 here).
+  const std::string from_run = "run " + kStripes + " --set run.duration=0.05 --set run.dt=4e-5 --no-video "
+                               "--no-progress --set species.big.area_fraction=0.1 --set init.kind=file "
+                               "--set init.file=" + (first / "p001").string() + " --out ";
+  EXPECT_EQ(run_binary(from_run + (bad / "agree").string() + " --set species.small.area_fraction=0.2"), 0);
+  EXPECT_EQ(run_binary(from_run + (bad / "differ").string() + " --set species.small.area_fraction=0.3"), 2);
+  EXPECT_FALSE(fs::exists(bad / "differ" / "summary.json"));
+  fs::remove_all(first);
+  fs::remove_all(next);
+  fs::remove_all(bad);
 }
 
 // A run.seed axis pools each setting's seeds into ensemble.csv: the mean and
