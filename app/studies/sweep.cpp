@@ -323,22 +323,37 @@ void continue_from(const SweepOptions& o, std::vector<Point>& pts) {
   };
   const Scenario here = load_scenario(o.scenario, o.overrides, nullptr, /*check_files=*/false);
   const nlohmann::json old_points = old.value("points", nlohmann::json::array());
+  // The previous grid's keys: a point is matched on those of its values
+  // (an axis the previous sweep did not have, run.seed say, is free).
+  std::vector<std::string> old_keys;
+  for (const auto& g : old.value("identity", nlohmann::json::object()).value("grid", std::vector<std::string>()))
+    old_keys.push_back(key_of(g));
   for (Point& p : pts) {
-    const nlohmann::json* match = nullptr;
+    std::vector<std::string> shared;
+    for (const auto& kv : p.sets)
+      if (std::find(old_keys.begin(), old_keys.end(), key_of(kv)) != old_keys.end()) shared.push_back(kv);
+    std::string where;
+    for (const auto& kv : shared) where += (where.empty() ? "" : ", ") + kv;
+    if (shared.empty())
+      throw ScenarioError("--from " + from.string() + ": the --grid shares no key with that sweep's grid; give "
+                          "the values of its axes to continue");
+    std::vector<const nlohmann::json*> matches;
     for (const auto& q : old_points) {
       const auto qs = q.value("set", std::vector<std::string>());
-      const bool all = std::all_of(p.sets.begin(), p.sets.end(), [&](const std::string& kv) {
+      const bool all = std::all_of(shared.begin(), shared.end(), [&](const std::string& kv) {
         return std::any_of(qs.begin(), qs.end(), [&](const std::string& x) {
           return key_of(x) == key_of(kv) && same(value_of(x), value_of(kv));
         });
       });
-      if (all) { match = &q; break; }
+      if (all) matches.push_back(&q);
     }
-    std::string where;
-    for (const auto& kv : p.sets) where += (where.empty() ? "" : ", ") + kv;
-    if (!match)
+    if (matches.empty())
       throw ScenarioError("--from " + from.string() + ": its sweep has no point with " + where +
                           "; give a --grid of values that sweep ran");
+    if (matches.size() > 1)
+      throw ScenarioError("--from " + from.string() + ": " + where + " names " + std::to_string(matches.size()) +
+                          " of its points; give a --grid value for each of its axes");
+    const nlohmann::json* match = matches.front();
     const std::string name = match->value("name", std::string());
     if (!match->value("refused", std::string()).empty()) {
       p.refused = "refused in the --from sweep (" + name + ")";
@@ -365,11 +380,12 @@ void continue_from(const SweepOptions& o, std::vector<Point>& pts) {
       if (key_of(kv).rfind("init.", 0) != 0) p.run_sets.push_back(kv);
     p.run_sets.push_back("init.kind=\"file\"");
     p.run_sets.push_back("init.file=\"" + fs::absolute(dir).lexically_normal().string() + "\"");
-    if (prev.seed == here.seed && std::none_of(p.sets.begin(), p.sets.end(), [&](const std::string& kv) {
-          return key_of(kv) == "run.seed";
-        }))
-      std::cerr << "warning: --from: point " << p.name << " continues " << name << " with its own run.seed "
-                << here.seed << ", so its noise repeats that run's from step 0; give another --set run.seed\n";
+    std::uint64_t seed = here.seed;
+    for (const auto& kv : p.sets)
+      if (key_of(kv) == "run.seed") seed = std::strtoull(value_of(kv).c_str(), nullptr, 10);
+    if (seed == prev.seed)
+      std::cerr << "warning: --from: point " << p.name << " continues " << name << " with its run.seed " << seed
+                << ", so its noise repeats that run's from step 0; give another run.seed\n";
   }
 }
 

@@ -13,7 +13,8 @@
 // holding another sweep (another scenario, grid or --set) is refused.
 //
 // Continued: with --from PREV each point starts from the last frame of
-// PREV's completed point with the same grid values (init.kind = "file"),
+// PREV's completed point with the same values on PREV's axes (an axis PREV
+// did not have, run.seed say, is free; init.kind = "file"),
 // for runs that were not stationary yet: tray time restarts at 0, at the
 // drive phase of a whole number of periods when PREV's runs ended on one.
 // Any subset of PREV's grid may be continued; give another run.seed, or

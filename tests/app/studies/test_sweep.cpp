@@ -146,9 +146,24 @@ TEST(Sweep, FromContinuesEachPointFromItsLastFrame) {
   ASSERT_EQ(rows.size(), 2u);
   EXPECT_EQ(cell(rows, 1, "species.small.area_fraction"), "0.20");
   EXPECT_EQ(cell(rows, 1, "status"), "completed");
-  // Bad input, before any run: a value the first sweep did not run, a
-  // folder that holds no sweep, a point that is not completed.
+  // An axis the first sweep did not have is free: two seeds from one point.
+  const fs::path seeds = fresh_dir("sweep_from_seeds");
+  ASSERT_EQ(run_binary(common + "--grid species.small.area_fraction=0.2 --grid run.seed=7,8 --from " +
+                       first.string() + " --out " + seeds.string()), 0);
+  for (const char* p : {"p000", "p001"}) {
+    const std::vector<DumpFrame> start = read_dump((seeds / p / "dump.lammpstrj").string());
+    ASSERT_FALSE(start.empty());
+    EXPECT_EQ(start.front().discs.x, a.x) << p;
+  }
+  EXPECT_NE(read_dump((seeds / "p000" / "dump.lammpstrj").string()).back().discs.x,
+            read_dump((seeds / "p001" / "dump.lammpstrj").string()).back().discs.x);  // two noise histories
+  fs::remove_all(seeds);
+  // Bad input, before any run: a value the first sweep did not run, values
+  // that name two of its points, a folder that holds no sweep, a point that
+  // is not completed.
   const fs::path bad = test::fresh_dir("sweep_from_bad");
+  EXPECT_EQ(run_binary("sweep " + kStripes + " --set run.duration=0.5 --grid species.big.area_fraction=0.1 "
+                       "--set run.seed=7 --no-progress --from " + first.string() + " --out " + bad.string()), 2);
   EXPECT_EQ(run_binary(common + "--grid species.small.area_fraction=0.3 --set run.seed=7 --from " +
                        first.string() + " --out " + bad.string()), 2);
   EXPECT_EQ(run_binary(common + "--grid species.small.area_fraction=0.1 --from " + (first / "p000").string() +
