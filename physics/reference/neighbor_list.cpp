@@ -82,6 +82,13 @@ void NeighborList::build(const double* x, const double* y, const double* radius,
   neighbors_.resize(count);
 }
 
+void NeighborList::index_owners() {
+  const std::size_t n = offsets_.empty() ? 0 : offsets_.size() - 1;
+  owners_.resize(neighbors_.size());
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t e = offsets_[i]; e < offsets_[i + 1]; ++e) owners_[e] = std::uint32_t(i);
+}
+
 void NeighborList::sort_lists(const std::uint32_t* key) {
   const std::size_t n = offsets_.empty() ? 0 : offsets_.size() - 1;
   for (std::size_t i = 0; i < n; ++i) {

@@ -27,10 +27,18 @@ class NeighborList {
   const std::uint32_t* begin(std::size_t i) const { return neighbors_.data() + offsets_[i]; }
   const std::uint32_t* end(std::size_t i) const { return neighbors_.data() + offsets_[i + 1]; }
   std::size_t pair_entries() const { return neighbors_.size(); }
+
+  // The lists as one array: entry e of disc i's list is entries()[e] for e
+  // in [offset(i), offset(i + 1)). owners()[e] is that i, once
+  // index_owners() has run after the build (4 B per entry).
+  std::uint32_t offset(std::size_t i) const { return offsets_[i]; }
+  const std::uint32_t* entries() const { return neighbors_.data(); }
+  void index_owners();
+  const std::uint32_t* owners() const { return owners_.data(); }
   std::uint64_t builds() const { return builds_; }
 
  private:
-  std::vector<std::uint32_t> offsets_, neighbors_;
+  std::vector<std::uint32_t> offsets_, neighbors_, owners_;
   std::vector<std::uint32_t> cell_start_, cell_items_, cell_of_;
   std::uint64_t builds_ = 0;
 };

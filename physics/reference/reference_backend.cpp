@@ -34,6 +34,7 @@ ReferenceBackend::ReferenceBackend(const Model& m, const DiscState& init, const 
   if (opt.threads < 1) throw std::invalid_argument("threads must be >= 1");
   const std::size_t n = init.size();
   threads_ = std::max(1, std::min<int>(opt.threads, int(n / 64) + 1));
+  one_loop_ = n / std::size_t(threads_) >= opt.one_loop_from;
   share_.assign(std::size_t(threads_), 1.0 / threads_);
   workers_.resize(std::size_t(threads_));
   x_.assign(init.x.begin(), init.x.end());
@@ -222,7 +223,57 @@ double ReferenceBackend::first_half(std::size_t lo, std::size_t hi, std::uint64_
 }
 
 void ReferenceBackend::forces(std::size_t lo, std::size_t hi, View s, std::vector<Impulse>& out) {
+  if (one_loop_) return forces_one_loop(lo, hi, s, out);
   for (std::size_t i = lo; i < hi; ++i) force_on(i, s, out);
+}
+
+// force_on for discs [lo, hi) as one loop over their list entries, then
+// the walls and held discs per disc. Each disc's sum starts at 0 and runs
+// over its list in the same order as in force_on, so the bits are the
+// same; what it saves is the loop exit at every disc, mispredicted once
+// the tray's sequence of list lengths is too long for the branch predictor
+// to learn (docs/speed.md).
+void ReferenceBackend::forces_one_loop(std::size_t lo, std::size_t hi, View s, std::vector<Impulse>& out) {
+  const double *x = s.x, *y = s.y, *vx = s.vx, *vy = s.vy, *rad = radius_.data();
+  double *fx = fx_.data(), *fy = fy_.data();
+  for (std::size_t i = lo; i < hi; ++i) fx[i] = fy[i] = 0;
+  const double kn = m_.kn, Lx = m_.Lx;
+  const std::uint32_t* nb = nl_.entries();
+  const std::uint32_t* own = nl_.owners();
+  const std::uint32_t end = nl_.offset(hi);
+  for (std::uint32_t e = nl_.offset(lo); e < end; ++e) {
+    const std::uint32_t i = own[e], j = nb[e];
+    const double dx = minimum_image_wrapped(x[i] - x[j], Lx);
+    const double dy = y[i] - y[j];
+    const double rc = rad[i] + rad[j];
+    const double r2 = dx * dx + dy * dy;
+    if (r2 >= rc * rc || r2 == 0.0) continue;
+    const double r = std::sqrt(r2);
+    const double nx = dx / r, ny = dy / r;
+    const double vn = (vx[i] - vx[j]) * nx + (vy[i] - vy[j]) * ny;
+    const int si = species_[i];
+    const double gm = fixed_[j]   ? wall_gm_[si]
+                      : fixed_[i] ? wall_gm_[species_[j]]
+                                  : pair_gm_[si][species_[j]];
+    const double f = normal_force(kn, gm, rc - r, vn);
+    fx[i] += f * nx;
+    fy[i] += f * ny;
+  }
+  for (std::size_t i = lo; i < hi; ++i) {
+    const double yi = y[i], ri = rad[i];
+    const int si = species_[i];
+    if (yi < ri) {  // wall y = 0, normal +y
+      const double f = normal_force(kn, wall_gm_[si], ri - yi, vy[i]);
+      fy[i] += f;
+      out.push_back({Impulse::Bottom, std::uint32_t(i), f, 0.0});
+    }
+    if (yi > m_.Ly - ri) {  // wall y = Ly, normal -y
+      const double f = normal_force(kn, wall_gm_[si], yi + ri - m_.Ly, -vy[i]);
+      fy[i] -= f;
+      out.push_back({Impulse::Top, std::uint32_t(i), f, 0.0});
+    }
+    if (fixed_[i]) out.push_back({Impulse::Fixed, std::uint32_t(i), fx[i], fy[i]});
+  }
 }
 
 void ReferenceBackend::add_impulses(std::vector<Impulse>& list) {

@@ -67,6 +67,7 @@ class ReferenceBackend final : public Backend {
   void sync(std::size_t t);
   double first_half(std::size_t lo, std::size_t hi, std::uint64_t step, bool pending, View in, View out);
   void forces(std::size_t lo, std::size_t hi, View s, std::vector<Impulse>& out);
+  void forces_one_loop(std::size_t lo, std::size_t hi, View s, std::vector<Impulse>& out);
   void force_on(std::size_t i, View s, std::vector<Impulse>& impulses);
   void add_impulses(std::vector<Impulse>& list);
   void final_kick(std::size_t lo, std::size_t hi, View s);
@@ -93,6 +94,7 @@ class ReferenceBackend final : public Backend {
   double wall_gm_[kSpeciesCount];         // same against a wall or fixed disc (g/s)
   NeighborList nl_;
   int threads_ = 1;                  // worker threads actually used
+  bool one_loop_ = false;            // forces by forces_one_loop (ReferenceOptions::one_loop_from)
   std::vector<std::size_t> split_;   // thread t owns discs [split_[t], split_[t+1])
   struct Range {
     std::size_t lo = 0, hi = 0;

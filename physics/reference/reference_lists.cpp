@@ -76,6 +76,7 @@ void ReferenceBackend::build_list() {
   const std::size_t n = x_.size();
   nl_.build(x0_.data(), y0_.data(), radius_.data(), n, m_.Lx, m_.Ly, opt_.skin);
   nl_.sort_lists(id_.data());
+  if (one_loop_) nl_.index_owners();
   slot_.resize(n);
   for (std::size_t i = 0; i < n; ++i) slot_[id_[i]] = std::uint32_t(i);
   // Split the discs among threads so that thread t gets the fraction

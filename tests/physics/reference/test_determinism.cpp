@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace trayseg::test {
@@ -46,6 +47,35 @@ TEST(Determinism, ThreadCountDoesNotChangeBits) {
     EXPECT_EQ(top[0], top[k]) << "threads " << k + 1;
   }
   EXPECT_GT(bottom[0], 0.0);  // discs did press on the wall: the sums compared are not all zero
+}
+
+// The contact forces as one loop over the list entries (from
+// ReferenceOptions::one_loop_from discs per thread) give the bits of the
+// loop per disc, on 1 and 2 threads, with held discs and walls.
+TEST(Determinism, OneLoopForcesGiveTheBitsOfTheLoopPerDisc) {
+  const Scenario s = load_scenario(std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml", {});
+  const DiscState init = build_initial_state(s);
+  for (int threads : {1, 2}) {
+    std::vector<std::uint64_t> hashes;
+    std::vector<Diagnostics> diag;
+    for (std::size_t from : {std::size_t(0), std::numeric_limits<std::size_t>::max()}) {
+      BackendSpec spec = backend_spec(s, threads);
+      spec.reference.one_loop_from = from;
+      auto b = make_backend(spec, s.model(), init);
+      for (std::size_t disc : {0u, 500u}) b->set_fixed(disc, true);
+      b->advance(5000);  // about 0.03 s: contacts, walls, rebuilds
+      DiscState end;
+      b->read_state(end);
+      hashes.push_back(state_hash(end));
+      diag.push_back(b->take_diagnostics());
+    }
+    EXPECT_EQ(hashes[0], hashes[1]) << "threads " << threads;
+    EXPECT_EQ(diag[0].wall_force_bottom, diag[1].wall_force_bottom) << "threads " << threads;
+    EXPECT_EQ(diag[0].wall_force_top, diag[1].wall_force_top) << "threads " << threads;
+    EXPECT_EQ(diag[0].fixed_force_x, diag[1].fixed_force_x) << "threads " << threads;
+    EXPECT_EQ(diag[0].fixed_force_y, diag[1].fixed_force_y) << "threads " << threads;
+    EXPECT_GT(diag[0].wall_force_bottom, 0.0);  // the wall terms were exercised
+  }
 }
 
 // Discs held in place (the depletion scene's pair) on several threads: the
