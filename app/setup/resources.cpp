@@ -1,6 +1,7 @@
 #include "app/setup/resources.hpp"
 
 #include "physics/model/constants.hpp"
+#include "physics/reference/reference_backend.hpp"
 #include "physics/setup/packing.hpp"
 
 #include <algorithm>
@@ -37,6 +38,10 @@ constexpr double kRunBytesPerDisc = 530;
 // dump of 63520 discs (init.kind = "file") peaked at 110676 kB
 // (reference) and 158428 kB (--set run.backend=box2d): 770 B per disc more.
 constexpr double kReferenceBytesPerDisc = 125;
+// From ReferenceOptions::one_loop_from discs per thread the reference also
+// holds each list entry's owner (4 B per entry): +22 B per disc at 15880
+// discs, +47 at 99251 (bench --scale, peak per disc 277 -> 299 and 324).
+constexpr double kOneLoopBytesPerDisc = 50;
 constexpr double kBox2DBytesPerDisc = 1040;
 // The packing per disc, the initial state included (bytes), from the
 // probe: 215-222 B for the soft stage (stripes, 15880 to 254081 discs);
@@ -76,11 +81,12 @@ constexpr double kTiledPackSeconds = 135, kTiledPackExponent = 1.23;
 // glass (0.88, scenarios/glass.toml): 19.0 s for 1077, 50.9 s for 4307.
 constexpr double kDensePackSecondsPerDisc = 4e-3, kGlassPackSecondsPerDisc = 1.8e-2;
 // The reference backend per thread (particle-steps/s), with the SIMD first
-// half (docs/speed.md, `trayseg bench --scale 1,16,100,1007`): 1.07-1.09e8
-// at 993 discs, 5.9-7.6e7 at 15880, 4.0-4.9e7 at 99251, 3.5-3.75e7 at
-// 999451, i.e. kReferenceRate * (N / 1000)^kReferenceExponent (1e8, 6.4e7,
-// 4.8e7, 3.3e7); a second thread adds 0.3-0.8 of one (bench), counted as half.
-constexpr double kReferenceRate = 1e8, kReferenceExponent = -0.16, kExtraThreadShare = 0.5;
+// half and the one-loop forces (docs/speed.md, `trayseg bench --scale
+// 1,16,100,1007`, 2026-12-22): 9.8e7-1.05e8 at 993 discs, 8.3-9.2e7 at
+// 15880, 8.1-8.8e7 at 99251, 4.6e7 at 999451, i.e. below each of them
+// kReferenceRate * (N / 1000)^kReferenceExponent (1e8, 7.3e7, 5.9e7,
+// 4.5e7); a second thread adds 0.3-0.8 of one (bench), counted as half.
+constexpr double kReferenceRate = 1e8, kReferenceExponent = -0.115, kExtraThreadShare = 0.5;
 // Box2D (one thread), particle-steps/s: its cost per disc grows with N:
 // 1.9e6 at 993 discs, 5.2e5 at 15880, 3.2e5 at 63520 (box2d.dt = 1e-3,
 // probe), and 1.8e4 at 254081 when the machine ran the others 3.9x slower
@@ -183,7 +189,9 @@ ResourceEstimate estimate_resources(const Scenario& s, const ResourceOptions& o)
   }
   double per_disc = kRunBytesPerDisc;
   const std::vector<std::string> backends = o.backends.empty() ? std::vector<std::string>{s.backend} : o.backends;
-  for (const std::string& b : backends) per_disc += b == "box2d" ? kBox2DBytesPerDisc : kReferenceBytesPerDisc;
+  const bool one_loop = e.discs / std::max(o.threads, 1) >= double(ReferenceOptions{}.one_loop_from);
+  for (const std::string& b : backends)
+    per_disc += b == "box2d" ? kBox2DBytesPerDisc : kReferenceBytesPerDisc + (one_loop ? kOneLoopBytesPerDisc : 0);
   e.bytes = kBaseBytes + std::max({pack_bytes, read_bytes + kStateBytesPerDisc * e.discs, per_disc * e.discs});
   e.steps = s.duration / s.backend_dt();
   if (o.runs) {
