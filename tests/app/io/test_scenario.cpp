@@ -135,7 +135,10 @@ INSTANTIATE_TEST_SUITE_P(
         Bad{kBase, {"species.big.area_fraction=0.6"}, {"total area fraction", "0.88"}},
         Bad{kBase, {"init.kind=layers", "species.small.area_fraction=0.46"}, {"layers", "0.92", "0.88"}},
         Bad{kBase, {"run.dt=1e-3"}, {"run.dt", "stability limit", "small-small"}},
-        Bad{kBase, {"init.kind=file"}, {"not allowed", "init.kind"}},
+        // The file's area fractions are allowed with a dump (checked against
+        // it when it is read: Sweep.FromContinuesEachPointFromItsLastFrame);
+        // the dump itself is not optional.
+        Bad{kBase, {"init.kind=file"}, {"init.file", "required with init.kind"}},
         Bad{"[init]\nkind = \"file\"\nfile = \"/no/such/dump\"\n", {}, {"init.file", "no such dump file or run folder; tried /no/such/dump"}},
         Bad{"[species.big]\narea_fraction = 0.3\ncount = 5\n[species.small]\ncount = 3\n", {},
             {"species.big", "exactly one of area_fraction or count"}},
