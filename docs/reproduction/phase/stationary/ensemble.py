@@ -8,7 +8,9 @@ Each SEEDk.csv is a phase_diagram.csv written by `trayseg sweep` (or its
 per (Phi_s, Phi_b): each seed's class, the class the seeds share (or
 "split"), each seed's real-space band count, the mean order_cg with its
 standard error (for two seeds: half their difference), how many seeds are
-stationary by the 500-s rule, and the mean MSD over the last 10 s (D_b^2).
+stationary by the 500-s rule, the mean MSD over the last 10 s (D_b^2) and
+each seed's tray time at its reading (s: t_end, or tray_time of a table
+written by continued.py).
 Points that are refused or not completed in a seed are counted as missing
 and listed as such; nothing is filled in.
 """
@@ -61,21 +63,22 @@ def main():
             "order_cg_mean": f"{order_m:.3f}", "order_cg_sem": "-" if math.isnan(order_e) else f"{order_e:.3f}",
             "stationary": sum(int(r["stationary"]) for r in done),
             "msd_mean": f"{msd_m:.3g}",
+            "tray_time": "/".join(f"{float(r.get('tray_time') or r['t_end']):g}" for r in done),
         })
     with open(out, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=list(table[0]))
         w.writeheader()
         w.writerows(table)
     print("| (Phi_s, Phi_b) | seeds | class per seed | class | bands per seed | m* per seed "
-          "| order_cg (mean +- s.e.) | stationary | MSD (D_b^2, mean) |")
-    print("|---|---|---|---|---|---|---|---|---|")
+          "| order_cg (mean +- s.e.) | stationary | MSD (D_b^2, mean) | tray time (s) |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for t in table:
         if not t["seeds_completed"]:
-            print(f"| ({t['Phi_s']}, {t['Phi_b']}) | 0 of {t['seeds']} ({t['other_status']}) | | | | | | | |")
+            print(f"| ({t['Phi_s']}, {t['Phi_b']}) | 0 of {t['seeds']} ({t['other_status']}) | | | | | | | | |")
             continue
         print(f"| ({t['Phi_s']}, {t['Phi_b']}) | {t['seeds_completed']} of {t['seeds']} | {t['classes']} "
               f"| {t['class']} | {t['bands']} | {t['m_star']} | {t['order_cg_mean']} +- {t['order_cg_sem']} "
-              f"| {t['stationary']} of {t['seeds_completed']} | {t['msd_mean']} |")
+              f"| {t['stationary']} of {t['seeds_completed']} | {t['msd_mean']} | {t['tray_time']} |")
     agree = sum(1 for t in table if t["class"] not in ("split", "-") and t["seeds_completed"] == len(seeds))
     full = sum(1 for t in table if t["seeds_completed"] == len(seeds))
     print(f"\n{full} points with every seed completed; the seeds share the class at {agree} of them.")

@@ -16,6 +16,30 @@ import pathlib
 import sys
 
 
+HEADER = ["point", "phi_s", "phi_b", "t", "order_cg", "stripe_count_rs", "m_star", "big_band_mean"]
+
+
+def thinned(series_csv, step, offset=0.0):
+    """A run's series.csv every `step` s: [t + offset, order_cg, stripe_count_rs, m_star, big_band_mean]."""
+    rows, next_t = [], 0.0
+    with open(series_csv) as f:
+        for r in csv.DictReader(f):
+            t = float(r["t"])
+            if t + 1e-9 < next_t:
+                continue
+            rows.append([f"{offset + t:g}", r["order_cg"], r["stripe_count_rs"], r["m_star"],
+                         "" if math.isnan(float(r["big_band_mean"] or "nan")) else r["big_band_mean"]])
+            next_t = round(t / step) * step + step
+    return rows
+
+
+def write(out, rows):
+    with open(out, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(HEADER)
+        w.writerows(rows)
+
+
 def main():
     sweep = pathlib.Path(sys.argv[1])
     out = pathlib.Path(sys.argv[2])
@@ -31,19 +55,8 @@ def main():
         over = dict(o.split("=", 1) for o in s["overrides"])
         phi_s = over["species.small.area_fraction"]
         phi_b = over["species.big.area_fraction"]
-        next_t = 0.0
-        with open(p / "series.csv") as f:
-            for r in csv.DictReader(f):
-                t = float(r["t"])
-                if t + 1e-9 < next_t:
-                    continue
-                rows.append([p.name, phi_s, phi_b, f"{t:g}", r["order_cg"], r["stripe_count_rs"], r["m_star"],
-                             "" if math.isnan(float(r["big_band_mean"] or "nan")) else r["big_band_mean"]])
-                next_t = round(t / step) * step + step
-    with open(out, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["point", "phi_s", "phi_b", "t", "order_cg", "stripe_count_rs", "m_star", "big_band_mean"])
-        w.writerows(rows)
+        rows += [[p.name, phi_s, phi_b] + r for r in thinned(p / "series.csv", step)]
+    write(out, rows)
     print(f"{out}: {len(rows)} rows from {len({r[0] for r in rows})} points")
 
 
