@@ -297,11 +297,12 @@ void write_montage(const fs::path& file, const std::vector<Axis>& axes, const st
 }
 
 // --from: each point continues the completed point of the sweep in
-// o.from with the same grid values, from its last frame (init.kind =
-// "file", init.file = that point's folder). Its area fractions must then
-// be the dump's (initial_state.cpp checks), and grid keys init.* label the
-// point without reaching its run. A grid value the previous sweep has no
-// completed point for is bad input; one it refused is refused here too.
+// o.from with the same values on that sweep's axes, from its last frame
+// (init.kind = "file", init.file = that point's folder). Its area
+// fractions must then be the dump's (initial_state.cpp checks), and grid
+// keys init.* label the point without reaching its run. Values the
+// previous sweep has no completed point for, or that name several of its
+// points, are bad input; a point it refused is refused here too.
 void continue_from(const SweepOptions& o, std::vector<Point>& pts) {
   const fs::path from(o.from);
   nlohmann::json old;
