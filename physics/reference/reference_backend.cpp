@@ -222,6 +222,64 @@ double ReferenceBackend::first_half(std::size_t lo, std::size_t hi, std::uint64_
   return dmax;
 }
 
+// The contact law of both force loops: the pair force and the walls'
+// forces, with the state's arrays and the law's constants copied into a
+// local object, so that the compiler keeps them in registers across the
+// stores of forces_one_loop (a member read after a store of a double is
+// read again, as the store might have changed it).
+struct ReferenceBackend::ContactLaw {
+  const double *x, *y, *vx, *vy, *rad;
+  const std::uint8_t *species, *fixed;
+  const double (*pair_gm)[kSpeciesCount];  // gamma_n m_eff (g/s)
+  const double* wall_gm;                   // (g/s)
+  double kn, Lx, Ly;                       // (dyn/cm, cm, cm)
+
+  // The force on disc i (at xi, yi with velocity vxi, vyi and radius ri)
+  // from disc j, added to fx, fy if they overlap.
+  void add_pair(std::size_t i, std::size_t j, double xi, double yi, double vxi, double vyi, double ri,
+                double& fx, double& fy) const {
+    const double dx = minimum_image_wrapped(xi - x[j], Lx);
+    const double dy = yi - y[j];
+    const double rc = ri + rad[j];
+    const double r2 = dx * dx + dy * dy;
+    if (r2 >= rc * rc || r2 == 0.0) return;
+    const double r = std::sqrt(r2);
+    const double nx = dx / r, ny = dy / r;
+    const double vn = (vxi - vx[j]) * nx + (vyi - vy[j]) * ny;
+    const int si = species[i];
+    // A fixed disc is an infinite mass: m_eff is the moving partner's mass.
+    const double gm = fixed[j]   ? wall_gm[si]
+                      : fixed[i] ? wall_gm[species[j]]
+                                 : pair_gm[si][species[j]];
+    const double f = normal_force(kn, gm, rc - r, vn);
+    fx += f * nx;
+    fy += f * ny;
+  }
+
+  // The walls' forces on disc i, added to fy, and i's wall and fixed-disc
+  // impulses, once its neighbours' forces fx, fy are summed.
+  void add_walls(std::size_t i, double yi, double vyi, double ri, double fx, double& fy,
+                 std::vector<Impulse>& impulses) const {
+    const int si = species[i];
+    if (yi < ri) {  // wall y = 0, normal +y
+      const double f = normal_force(kn, wall_gm[si], ri - yi, vyi);
+      fy += f;
+      impulses.push_back({Impulse::Bottom, std::uint32_t(i), f, 0.0});
+    }
+    if (yi > Ly - ri) {  // wall y = Ly, normal -y
+      const double f = normal_force(kn, wall_gm[si], yi + ri - Ly, -vyi);
+      fy -= f;
+      impulses.push_back({Impulse::Top, std::uint32_t(i), f, 0.0});
+    }
+    if (fixed[i]) impulses.push_back({Impulse::Fixed, std::uint32_t(i), fx, fy});
+  }
+};
+
+inline ReferenceBackend::ContactLaw ReferenceBackend::contact_law(View s) const {
+  return {s.x, s.y, s.vx, s.vy, radius_.data(), species_.data(), fixed_.data(),
+          pair_gm_, wall_gm_, m_.kn, m_.Lx, m_.Ly};
+}
+
 void ReferenceBackend::forces(std::size_t lo, std::size_t hi, View s, std::vector<Impulse>& out) {
   if (one_loop_) return forces_one_loop(lo, hi, s, out);
   for (std::size_t i = lo; i < hi; ++i) force_on(i, s, out);
@@ -234,46 +292,17 @@ void ReferenceBackend::forces(std::size_t lo, std::size_t hi, View s, std::vecto
 // the tray's sequence of list lengths is too long for the branch predictor
 // to learn (docs/speed.md).
 void ReferenceBackend::forces_one_loop(std::size_t lo, std::size_t hi, View s, std::vector<Impulse>& out) {
-  const double *x = s.x, *y = s.y, *vx = s.vx, *vy = s.vy, *rad = radius_.data();
+  const ContactLaw law = contact_law(s);
   double *fx = fx_.data(), *fy = fy_.data();
   for (std::size_t i = lo; i < hi; ++i) fx[i] = fy[i] = 0;
-  const double kn = m_.kn, Lx = m_.Lx;
   const std::uint32_t* nb = nl_.entries();
   const std::uint32_t* own = nl_.owners();
   const std::uint32_t end = nl_.offset(hi);
   for (std::uint32_t e = nl_.offset(lo); e < end; ++e) {
-    const std::uint32_t i = own[e], j = nb[e];
-    const double dx = minimum_image_wrapped(x[i] - x[j], Lx);
-    const double dy = y[i] - y[j];
-    const double rc = rad[i] + rad[j];
-    const double r2 = dx * dx + dy * dy;
-    if (r2 >= rc * rc || r2 == 0.0) continue;
-    const double r = std::sqrt(r2);
-    const double nx = dx / r, ny = dy / r;
-    const double vn = (vx[i] - vx[j]) * nx + (vy[i] - vy[j]) * ny;
-    const int si = species_[i];
-    const double gm = fixed_[j]   ? wall_gm_[si]
-                      : fixed_[i] ? wall_gm_[species_[j]]
-                                  : pair_gm_[si][species_[j]];
-    const double f = normal_force(kn, gm, rc - r, vn);
-    fx[i] += f * nx;
-    fy[i] += f * ny;
+    const std::uint32_t i = own[e];
+    law.add_pair(i, nb[e], s.x[i], s.y[i], s.vx[i], s.vy[i], law.rad[i], fx[i], fy[i]);
   }
-  for (std::size_t i = lo; i < hi; ++i) {
-    const double yi = y[i], ri = rad[i];
-    const int si = species_[i];
-    if (yi < ri) {  // wall y = 0, normal +y
-      const double f = normal_force(kn, wall_gm_[si], ri - yi, vy[i]);
-      fy[i] += f;
-      out.push_back({Impulse::Bottom, std::uint32_t(i), f, 0.0});
-    }
-    if (yi > m_.Ly - ri) {  // wall y = Ly, normal -y
-      const double f = normal_force(kn, wall_gm_[si], yi + ri - m_.Ly, -vy[i]);
-      fy[i] -= f;
-      out.push_back({Impulse::Top, std::uint32_t(i), f, 0.0});
-    }
-    if (fixed_[i]) out.push_back({Impulse::Fixed, std::uint32_t(i), fx[i], fy[i]});
-  }
+  for (std::size_t i = lo; i < hi; ++i) law.add_walls(i, s.y[i], s.vy[i], law.rad[i], fx[i], fy[i], out);
 }
 
 void ReferenceBackend::add_impulses(std::vector<Impulse>& list) {
@@ -312,45 +341,14 @@ void ReferenceBackend::compute_forces_serial() {
 // innermost call (GCC -O3 calls it per disc otherwise: an external function
 // called from five places), and so used in this file only.
 inline void ReferenceBackend::force_on(std::size_t i, View s, std::vector<Impulse>& impulses) {
-  const double* x_ = s.x;
-  const double* y_ = s.y;
-  const double* vx_ = s.vx;
-  const double* vy_ = s.vy;
-  const double xi = x_[i], yi = y_[i], vxi = vx_[i], vyi = vy_[i], ri = radius_[i];
-  const int si = species_[i];
-  const double kn = m_.kn, Lx = m_.Lx;
+  const ContactLaw law = contact_law(s);
+  const double xi = s.x[i], yi = s.y[i], vxi = s.vx[i], vyi = s.vy[i], ri = radius_[i];
   double fx = 0, fy = 0;
-  for (const std::uint32_t* p = nl_.begin(i); p != nl_.end(i); ++p) {
-    const std::uint32_t j = *p;
-    const double dx = minimum_image_wrapped(xi - x_[j], Lx);
-    const double dy = yi - y_[j];
-    const double rc = ri + radius_[j];
-    const double r2 = dx * dx + dy * dy;
-    if (r2 >= rc * rc || r2 == 0.0) continue;
-    const double r = std::sqrt(r2);
-    const double nx = dx / r, ny = dy / r;
-    const double vn = (vxi - vx_[j]) * nx + (vyi - vy_[j]) * ny;
-    // A fixed disc is an infinite mass: m_eff is the moving partner's mass.
-    const double gm = fixed_[j]   ? wall_gm_[si]
-                      : fixed_[i] ? wall_gm_[species_[j]]
-                                  : pair_gm_[si][species_[j]];
-    const double f = normal_force(kn, gm, rc - r, vn);
-    fx += f * nx;
-    fy += f * ny;
-  }
-  if (yi < ri) {  // wall y = 0, normal +y
-    const double f = normal_force(kn, wall_gm_[si], ri - yi, vyi);
-    fy += f;
-    impulses.push_back({Impulse::Bottom, std::uint32_t(i), f, 0.0});
-  }
-  if (yi > m_.Ly - ri) {  // wall y = Ly, normal -y
-    const double f = normal_force(kn, wall_gm_[si], yi + ri - m_.Ly, -vyi);
-    fy -= f;
-    impulses.push_back({Impulse::Top, std::uint32_t(i), f, 0.0});
-  }
+  for (const std::uint32_t* p = nl_.begin(i); p != nl_.end(i); ++p)
+    law.add_pair(i, *p, xi, yi, vxi, vyi, ri, fx, fy);
+  law.add_walls(i, yi, vyi, ri, fx, fy, impulses);
   fx_[i] = fx;
   fy_[i] = fy;
-  if (fixed_[i]) impulses.push_back({Impulse::Fixed, std::uint32_t(i), fx, fy});
 }
 
 std::unique_ptr<Backend> make_reference_backend(const Model& model, const DiscState& init,

@@ -69,6 +69,8 @@ class ReferenceBackend final : public Backend {
   void forces(std::size_t lo, std::size_t hi, View s, std::vector<Impulse>& out);
   void forces_one_loop(std::size_t lo, std::size_t hi, View s, std::vector<Impulse>& out);
   void force_on(std::size_t i, View s, std::vector<Impulse>& impulses);
+  struct ContactLaw;
+  ContactLaw contact_law(View s) const;
   void add_impulses(std::vector<Impulse>& list);
   void final_kick(std::size_t lo, std::size_t hi, View s);
   void compute_forces_serial();
