@@ -12,7 +12,7 @@ Subcommand add_compare(CLI::App& app) {
   auto* c = app.add_subcommand(
       "compare", "run the reference and Box2D from one initial state and seed: compare.csv, compare.json, "
                  "compare.mp4, compare.png (gnuplot; compare.gp redraws it). Default: each backend at its own "
-                 "step, the reference at run.dt (at most the recommended 2.5e-5 s, else refused), Box2D at "
+                 "step, the reference at run.dt (at most 2.5e-5 s, the full accuracy report's step, else refused), Box2D at "
                  "box2d.dt or its automatic step, sampled at common times; their noise histories differ, so "
                  "the per-disc position difference is no measure of the dynamics. --same-step: both at one "
                  "step (Box2D's, at most half the reference's stability limit; run.dt is not used), one noise "
@@ -22,7 +22,7 @@ Subcommand add_compare(CLI::App& app) {
   c->add_option("--set", o->overrides, "override a scenario key for both backends: key=value (repeatable)");
   c->add_flag("--same-step", o->same_step,
               "both backends at one step, one noise history (the decorrelation study); the reference runs "
-              "at Box2D's step (capped), usually above its recommended 2.5e-5 s");
+              "at Box2D's step (capped), usually above its 2.5e-5 s ceiling");
   c->add_option("--threshold", o->threshold,
                 "--same-step: decorrelation at this mean position difference in units of D_b (default 0.5)")
       ->check(positive_real());

@@ -72,7 +72,7 @@ void say_steps(const CompareSteps& c) {
                 << " stability limit " << exact_number(ts.reference_limit) << " s): both run at "
                 << exact_number(ts.dt) << " s\n";
     if (ts.dt > kCompareReferenceMaxDt)
-      std::cerr << "note: --same-step: the reference runs at " << exact_number(ts.dt) << " s, above its recommended "
+      std::cerr << "note: --same-step: the reference runs at " << exact_number(ts.dt) << " s, above its ceiling "
                 << exact_number(kCompareReferenceMaxDt)
                 << " s (docs/accuracy.md): Box2D is compared with a degraded reference\n";
     return;

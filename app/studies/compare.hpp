@@ -7,9 +7,10 @@
 // accuracy report (docs/accuracy.md: every error within its tolerance at
 // its one contact phase); a larger run.dt is refused (exit 2). Scanned
 // over where a contact starts, the restitution error there is 0.97%, and
-// the contact-level recommendation is 1.5e-5 s; the ceiling stays at the
-// step the REPRODUCTION runs use (2e-5, 2.5e-5 s) until the report's
-// segregation stage says which step segregation needs. Box2D
+// the contact-level recommendation is 1.5e-5 s (statistics and
+// segregation: 2e-4 s, docs/accuracy.md); the ceiling stays at the step
+// the REPRODUCTION runs use (2e-5, 2.5e-5 s), as a comparison reads
+// every kind of observable at once. Box2D
 // at its own step (box2d.dt, or the automatic one from the density). The
 // two are sampled at common times t_k = k run.series_interval: each backend
 // at step steps_of(t_k, its dt), so a sample's state lies within dt/2 of
@@ -33,7 +34,7 @@
 // twice the pair frequency, which halves the limit): at the bare limit
 // (5.1e-4 s for the paper's small-small pairs) the stripes state heats to
 // kT ~ 4e4 erg within 5 s, at half of it (2.5e-4 s) it stays at kT ~ 1 erg.
-// That is ten times the recommended reference step: the reference it runs
+// That is ten times the reference's ceiling here: the reference it runs
 // is a degraded one (a note says so whenever the common step is above
 // kCompareReferenceMaxDt). compare.json records the Box2D
 // step asked for, the limit, the cap and whether it was applied. A smaller

@@ -62,8 +62,9 @@ nlohmann::ordered_json own_steps_json(const ReportInput& in) {
       {"box2d_dt", c.box2d_dt},
       {"reference_rule", "run.dt of the scenario, at most reference_dt_limit (else refused)"},
       {"reference_dt_limit", kCompareReferenceMaxDt},
-      {"reference_dt_limit_source", "docs/accuracy.md: the recommended reference step, every error within its "
-                                    "tolerance for the paper's contact law"},
+      {"reference_dt_limit_source", "docs/accuracy.md: the full report's reference step, every error within its "
+                                    "tolerance at its one contact phase (the cheapest step per observable: "
+                                    "contacts 1.5e-5 s, statistics and segregation 2e-4 s)"},
       {"box2d_rule", c.box2d_automatic ? "automatic from the area fraction (box2d.dt = 0)" : "box2d.dt"},
       {"reference_stability_limit", c.common.reference_limit},
       {"stiffest_contact", c.common.stiffest},
@@ -87,7 +88,7 @@ nlohmann::ordered_json time_step_json(const ReportInput& in) {
       {"note", ts.capped ? "Box2D's step is above the reference's cap: both backends run at the cap, "
                            "the largest step both allow"
                          : "both backends run at Box2D's own step"},
-      {"reference_dt_recommended", kCompareReferenceMaxDt},
+      {"reference_dt_ceiling", kCompareReferenceMaxDt},
       {"reference_degraded", ts.dt > kCompareReferenceMaxDt},
       {"reference_warnings", *in.reference_warnings},
   };
@@ -279,8 +280,8 @@ nlohmann::ordered_json compare_report(const ReportInput& in) {
   j["mode_note"] = std::string(in.steps->same_step
                                    ? "--same-step: both backends at one step (Box2D's, capped by the reference's "
                                      "stability), one noise history: the position difference measures the dynamics"
-                                   : "own steps (the default): the reference at its run.dt (at most the recommended "
-                                     "step), Box2D at its own step, compared at common sample times") +
+                                   : "own steps (the default): the reference at its run.dt (at most the "
+                                     "2.5e-5 s ceiling), Box2D at its own step, compared at common sample times") +
                    (one ? "" : "; two noise histories: the statistics compare, the trajectories do not");
   j["noise_histories"] = one ? 1 : 2;
   j["status"] = e.status == 0 ? "completed" : e.signal != 0 ? "interrupted" : "failed";

@@ -112,14 +112,14 @@ TEST(Compare, OwnStepsAreRunDtAndBox2DsStep) {
   EXPECT_EQ(c.box2d_dt, 1e-3);      // Box2D's automatic step
   EXPECT_TRUE(c.box2d_automatic);
   EXPECT_FALSE(c.one_noise_history());
-  // At the recommended limit, and Box2D's own step when set.
+  // At the ceiling (kCompareReferenceMaxDt), and Box2D's own step when set.
   const CompareSteps d = compare_steps(load_scenario(kStripes, {"run.dt=2.5e-5", "box2d.dt=5e-4"}), false);
   EXPECT_EQ(d.reference_dt, kCompareReferenceMaxDt);
   EXPECT_EQ(d.box2d_dt, 5e-4);
   EXPECT_FALSE(d.box2d_automatic);
   // Equal steps: one noise history even in this mode.
   EXPECT_TRUE(compare_steps(load_scenario(kStripes, {"run.dt=2.5e-5", "box2d.dt=2.5e-5"}), false).one_noise_history());
-  // Above the recommended reference step: refused.
+  // Above the ceiling: refused.
   EXPECT_THROW(compare_steps(load_scenario(kStripes, {"run.dt=2.6e-5"}), false), ScenarioError);
   EXPECT_THROW(compare_steps(load_scenario(kStripes, {"run.dt=2.5e-4"}), false), ScenarioError);
   // --same-step: both at the common step, whatever run.dt is.
@@ -472,7 +472,7 @@ TEST(Compare, BadInputMakesNoFolder) {
   o.threshold = 0;
   EXPECT_EQ(compare_command(o), kExitBadInput);
   o.threshold = 0.5;
-  o.overrides = {"run.dt=1e-4"};  // above the recommended reference step
+  o.overrides = {"run.dt=1e-4"};  // above the reference ceiling
   EXPECT_EQ(compare_command(o), kExitBadInput);
   o.overrides = kSmall;
   o.threshold = 0.5;
