@@ -12,8 +12,8 @@ Subcommand add_compare(CLI::App& app) {
   auto* c = app.add_subcommand(
       "compare", "run the reference and Box2D from one initial state and seed: compare.csv, compare.json, "
                  "compare.mp4, compare.png (gnuplot; compare.gp redraws it). Default: each backend at its own "
-                 "step, the reference at run.dt (at most 2.5e-5 s, the full accuracy report's step, else refused), Box2D at "
-                 "box2d.dt or its automatic step, sampled at common times; their noise histories differ, so "
+                 "step, the reference at run.dt (at most 2.5e-5 s, the full accuracy report's step, else "
+                 "refused), Box2D at box2d.dt or its automatic step, sampled at common times; their noise histories differ, so "
                  "the per-disc position difference is no measure of the dynamics. --same-step: both at one "
                  "step (Box2D's, at most half the reference's stability limit; run.dt is not used), one noise "
                  "history: the decorrelation time and compare_overlay.mp4. compare.json \"mode\" says which ran");

@@ -421,7 +421,8 @@ CompareSteps compare_steps(const Scenario& s, bool same_step) {
   if (s.dt > kCompareReferenceMaxDt)
     throw ScenarioError(s.where() + ": key 'run.dt' = " + exact_number(s.dt) + ": compare runs the reference at run.dt, " +
                         "which must be at most " + exact_number(kCompareReferenceMaxDt) +
-                        " s, the full accuracy report's step, every observable within tolerance (docs/accuracy.md); set run.dt = " +
+                        " s, the full accuracy report's step, every observable within tolerance "
+                        "(docs/accuracy.md); set run.dt = " +
                         exact_number(kCompareReferenceMaxDt) +
                         " or less, or pass --same-step to run both backends at one step (" +
                         exact_number(c.common.dt) + " s here)");

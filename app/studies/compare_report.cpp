@@ -280,8 +280,9 @@ nlohmann::ordered_json compare_report(const ReportInput& in) {
   j["mode_note"] = std::string(in.steps->same_step
                                    ? "--same-step: both backends at one step (Box2D's, capped by the reference's "
                                      "stability), one noise history: the position difference measures the dynamics"
-                                   : "own steps (the default): the reference at its run.dt (at most the "
-                                     "2.5e-5 s ceiling), Box2D at its own step, compared at common sample times") +
+                                   : "own steps (the default): the reference at its run.dt (at most the " +
+                                         exact_number(kCompareReferenceMaxDt) +
+                                         " s ceiling), Box2D at its own step, compared at common sample times") +
                    (one ? "" : "; two noise histories: the statistics compare, the trajectories do not");
   j["noise_histories"] = one ? 1 : 2;
   j["status"] = e.status == 0 ? "completed" : e.signal != 0 ? "interrupted" : "failed";
