@@ -1,5 +1,4 @@
 """The GIL is released while the engine steps; Ctrl-C stops an advance after its piece."""
-import hashlib
 import os
 import signal
 import threading
@@ -44,63 +43,32 @@ def test_python_runs_while_the_engine_steps():
     assert gaps.max() < 0.25 * wall
 
 
-def sequential_and_parallel(prepare):
-    """Wall time (s) of a() then b() in this thread, and of a fresh a() and b() in two threads at once;
-
-    prepare() returns the pair (a, b)."""
-    a, b = prepare()
-    t0 = time.perf_counter()
-    a()
-    b()
-    sequential = time.perf_counter() - t0
-    threads = [threading.Thread(target=f) for f in prepare()]
-    t0 = time.perf_counter()
-    for t in threads:
-        t.start()
-    for t in threads:
-        t.join()
-    return sequential, time.perf_counter() - t0
+def busy(sim):
+    """Whether sim is inside an advance() in another thread (state() refuses then)."""
+    try:
+        sim.state()
+        return False
+    except RuntimeError as e:
+        assert "busy in another thread" in str(e)
+        return True
 
 
-def hashing():
-    # sha256 of 512 MiB: hashlib releases the GIL while it hashes a buffer over 2 KiB.
-    h = hashlib.sha256()
-    for _ in range(64):
-        h.update(BUFFER)
-
-
-BUFFER = bytes(8 << 20)
-
-
-def test_two_simulations_in_two_threads_run_in_parallel():
-    if (os.cpu_count() or 1) < 2:
-        pytest.skip("needs 2 cores")
-    seconds = 1.0  # tray time per simulation (s)
-    ratios, baseline = [], []
-    for attempt in range(3):  # up to 3: other work on the machine only makes a ratio worse
-        # What the machine gives two threads now: a workload known to release the GIL.
-        seq, par = sequential_and_parallel(lambda: (hashing, hashing))
-        baseline.append(par / seq)
-        sims = []
-
-        def pair():
-            sims[:] = [make(1), make(2)]
-            return [lambda s=s: s.advance(seconds) for s in sims]
-
-        seq, par = sequential_and_parallel(pair)
-        assert sims[0].step == sims[1].step == round(seconds / sims[0].dt)  # the pair run in threads
-        ratios.append(par / seq)
-        print(f"measured: sequential {seq:.2f} s, two threads {par:.2f} s, ratio {ratios[-1]:.2f} "
-              f"(hashlib's {baseline[-1]:.2f})")
-        if ratios[-1] < 0.85:
-            break
-    # 1.0 with the GIL held (one engine at a time), 0.5 on two free cores; 0.85 leaves room for a
-    # machine shared with other work.
-    if min(ratios) >= 0.85 and min(baseline) >= 0.85:
-        # The scheduler gave this process one core's worth (e.g. other sessions' autogroups busy):
-        # even hashlib's threads did not run at once, so this run cannot tell.
-        pytest.skip(f"the machine ran no two threads at once (hashlib ratios {baseline}; ours {ratios})")
-    assert min(ratios) < 0.85, (ratios, baseline)
+def test_two_simulations_advance_at_the_same_time():
+    # Both calls in progress at one moment: neither waits for the other to finish, as it would
+    # if advance() held the GIL or the module had one lock for all engines. (Whether two cores
+    # then halve the wall time is the machine's business, not a unit test's.)
+    sims = [make(1), make(2)]
+    workers = [threading.Thread(target=s.advance, args=(1.0,)) for s in sims]
+    for w in workers:
+        w.start()
+    both = False
+    while not both and any(w.is_alive() for w in workers):
+        both = all(busy(s) for s in sims)
+        time.sleep(0.001)
+    for w in workers:
+        w.join()
+    assert both
+    assert sims[0].step == sims[1].step == round(1.0 / sims[0].dt)
 
 
 def test_one_simulation_is_used_by_one_thread_at_a_time():
