@@ -6,6 +6,7 @@ add_executable(trayseg_tests
   physics/model/test_noise.cpp
   # physics/reference: the reference backend
   physics/reference/test_periodic.cpp
+  physics/reference/test_spin_barrier.cpp
   physics/reference/test_diagnostics.cpp
   physics/reference/test_determinism.cpp
   physics/reference/test_first_half_lanes.cpp

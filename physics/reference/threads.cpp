@@ -7,8 +7,33 @@
 
 #include <climits>
 #endif
+#if TRAYSEG_HAVE_FUTEX && defined(SYS_membarrier)
+#include <linux/membarrier.h>
+#define TRAYSEG_HAVE_MEMBARRIER 1
+#else
+#define TRAYSEG_HAVE_MEMBARRIER 0
+#endif
 
 namespace trayseg {
+
+bool SpinBarrier::asymmetric_fences() {
+#if TRAYSEG_HAVE_MEMBARRIER
+  static const bool ok = [] {
+    const long cmds = syscall(SYS_membarrier, MEMBARRIER_CMD_QUERY, 0, 0);
+    return cmds >= 0 && (cmds & MEMBARRIER_CMD_PRIVATE_EXPEDITED) &&
+           syscall(SYS_membarrier, MEMBARRIER_CMD_REGISTER_PRIVATE_EXPEDITED, 0, 0) == 0;
+  }();
+  return ok;
+#else
+  return false;
+#endif
+}
+
+void SpinBarrier::heavy_fence() {
+#if TRAYSEG_HAVE_MEMBARRIER
+  syscall(SYS_membarrier, MEMBARRIER_CMD_PRIVATE_EXPEDITED, 0, 0);
+#endif
+}
 
 #if TRAYSEG_HAVE_FUTEX
 
@@ -18,6 +43,7 @@ void SpinBarrier::wake(std::atomic<std::uint32_t>& word) {
 
 std::uint32_t SpinBarrier::sleep(std::atomic<std::uint32_t>& word, std::uint32_t e) {
   sleepers_.fetch_add(1, std::memory_order_seq_cst);
+  if (light_) heavy_fence();  // the arrivers' half of the fence (threads.hpp)
   std::uint32_t w;
   // The kernel sleeps only while the word still holds w: an arrival after
   // the load below makes the wait return at once.

@@ -6,9 +6,11 @@
 //   pause        x86: _mm_pause; aarch64: "yield"; else nothing
 //   sleeping     Linux: a futex on the barrier word; else a mutex and a
 //                condition variable
+//   fences       Linux with membarrier(2): an arrival is a plain store, the
+//                rare sleeper pays for the ordering; else a seq_cst store
 //   ticks        x86: the time-stamp counter (__rdtsc); else
 //                std::chrono::steady_clock ticks
-// Compiling with -DTRAYSEG_PORTABLE_THREADS=1 forces all three fallbacks
+// Compiling with -DTRAYSEG_PORTABLE_THREADS=1 forces all four fallbacks
 // (to build and test them on a machine that has the fast ones), e.g.
 //   cmake -S . -B build-portable -G Ninja -DCMAKE_BUILD_TYPE=Release
 //         -DTRAYSEG_PORTABLE_THREADS=ON
@@ -81,6 +83,19 @@ inline std::uint64_t read_ticks() {
 // with more runnable threads than cores does not lose whole time slices to
 // a spinning waiter.
 //
+// An arrival must not miss a thread that is going to sleep: the arriver
+// stores its word, then reads sleepers_; a sleeper increments sleepers_,
+// then reads the word (Dekker's pattern: each side needs a full fence
+// between its store and its load). A seq_cst store is that fence on the
+// arriver's side, and on x86 it waits for the line to come back from the
+// core that spins on it: one round trip per arrival. Where Linux's
+// membarrier(2) is available (`light_`), the arriver's fence is only a
+// compiler barrier and the sleeper makes every running thread of the
+// process execute a full fence instead (MEMBARRIER_CMD_PRIVATE_EXPEDITED),
+// after incrementing sleepers_ and before reading the word: either the
+// arrival's store comes before that fence and the sleeper sees it, or the
+// arriver's read of sleepers_ comes after it and sees the sleeper.
+//
 // Each arrival may raise a flag; every thread leaves with the OR of all of
 // them. A thread's word holds its arrival count (epoch), the flag it
 // raised and the one of its previous arrival: a faster thread may already
@@ -97,20 +112,28 @@ class SpinBarrier {
     std::uint32_t epoch;
     bool flag;
   };
-  explicit SpinBarrier(int n) : slots_(std::size_t(n)) {}
+  explicit SpinBarrier(int n) : slots_(std::size_t(n)), light_(asymmetric_fences()) {}
   SpinBarrier(const SpinBarrier&) = delete;
   SpinBarrier& operator=(const SpinBarrier&) = delete;
   int size() const { return int(slots_.size()); }
+  // Whether arrivals are plain stores (membarrier(2) registered), see above.
+  bool light_arrivals() const { return light_; }
   bool wait(int t, bool flag = false) { return depart(t, arrive(t, flag)); }
 
   Arrival arrive(int t, bool flag) {
     std::atomic<std::uint32_t>& mine = slots_[std::size_t(t)].word;
     const std::uint32_t old = mine.load(std::memory_order_relaxed);
     const std::uint32_t e = ((old >> 2) + 1) & kEpochMask;
-    // seq_cst: the store must be visible before sleepers_ is read (a sleeper
-    // increments sleepers_, then checks the word).
-    mine.store((e << 2) | ((old & 1) << 1) | (flag ? 1 : 0), std::memory_order_seq_cst);
-    if (sleepers_.load(std::memory_order_seq_cst) > 0) wake(mine);
+    // The store must be ordered before the read of sleepers_ (see above).
+    const std::uint32_t word = (e << 2) | ((old & 1) << 1) | (flag ? 1 : 0);
+    if (light_) {
+      mine.store(word, std::memory_order_release);
+      std::atomic_signal_fence(std::memory_order_seq_cst);  // the sleeper's membarrier orders the rest
+      if (sleepers_.load(std::memory_order_relaxed) > 0) wake(mine);
+    } else {
+      mine.store(word, std::memory_order_seq_cst);
+      if (sleepers_.load(std::memory_order_seq_cst) > 0) wake(mine);
+    }
     return {e, flag};
   }
 
@@ -146,6 +169,12 @@ class SpinBarrier {
     std::atomic<std::uint32_t> word{0};  // epoch << 2 | previous flag << 1 | flag; the futex word
   };
   std::vector<Slot> slots_;
+  // Registers the process for membarrier's private expedited command once;
+  // false where it is not available (or TRAYSEG_PORTABLE_THREADS).
+  static bool asymmetric_fences();
+  // The sleeper's side of the fence when light_ (threads.cpp).
+  static void heavy_fence();
+  const bool light_;
   alignas(64) std::atomic<int> sleepers_{0};  // threads asleep on any slot (rarely written)
 #if TRAYSEG_HAVE_FUTEX
   static_assert(sizeof(std::atomic<std::uint32_t>) == sizeof(std::uint32_t) &&
