@@ -43,7 +43,7 @@ void SpinBarrier::wake(std::atomic<std::uint32_t>& word) {
 
 std::uint32_t SpinBarrier::sleep(std::atomic<std::uint32_t>& word, std::uint32_t e) {
   sleepers_.fetch_add(1, std::memory_order_seq_cst);
-  if (light_) heavy_fence();  // the arrivers' half of the fence (threads.hpp)
+  if (light_) heavy_fence();  // the full fence the light arrivals leave out (threads.hpp)
   std::uint32_t w;
   // The kernel sleeps only while the word still holds w: an arrival after
   // the load below makes the wait return at once.
