@@ -212,15 +212,23 @@ class WorkerPool {
 // Arrays that two threads write side by side start on a cache line (64 B),
 // so that with thread ranges split at multiples of a line no line holds
 // elements of two threads (a line both write every step would bounce
-// between the cores).
+// between the cores). Each array also keeps kGuard bytes clear before and
+// after it: a core's prefetchers fetch lines next to the ones it touches,
+// so the last thread's end of one array must not lie next to thread 0's
+// start of the next (docs/speed.md, "Two threads: the range ends").
 constexpr std::size_t kCacheLine = 64;  // (bytes)
 template <class T> struct CacheAligned {
   using value_type = T;
   static constexpr std::align_val_t kAlign{kCacheLine};
+  static constexpr std::size_t kGuard = 4 * kCacheLine;  // clear on each side of an array (bytes)
   CacheAligned() = default;
   template <class U> CacheAligned(const CacheAligned<U>&) {}
-  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), kAlign)); }
-  void deallocate(T* p, std::size_t) { ::operator delete(p, kAlign); }
+  T* allocate(std::size_t n) {
+    if (n > (std::size_t(-1) - 2 * kGuard) / sizeof(T)) throw std::bad_array_new_length();
+    char* p = static_cast<char*>(::operator new(n * sizeof(T) + 2 * kGuard, kAlign));
+    return reinterpret_cast<T*>(p + kGuard);
+  }
+  void deallocate(T* p, std::size_t) { ::operator delete(reinterpret_cast<char*>(p) - kGuard, kAlign); }
   template <class U> bool operator==(const CacheAligned<U>&) const { return true; }
   template <class U> bool operator!=(const CacheAligned<U>&) const { return false; }
 };
