@@ -7,6 +7,7 @@ add_executable(trayseg_tests
   # physics/reference: the reference backend
   physics/reference/test_periodic.cpp
   physics/reference/test_spin_barrier.cpp
+  physics/reference/test_cache_aligned.cpp
   physics/reference/test_diagnostics.cpp
   physics/reference/test_determinism.cpp
   physics/reference/test_first_half_lanes.cpp
