@@ -17,6 +17,7 @@ add_library(trayseg_physics STATIC
   reference/reference_backend.cpp
   reference/reference_lists.cpp
   reference/reference_state.cpp
+  reference/reference_sweep.cpp
   reference/step_profile.cpp
   reference/threads.cpp
   setup/hard_disc_growth.cpp

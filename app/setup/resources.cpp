@@ -42,6 +42,11 @@ constexpr double kReferenceBytesPerDisc = 125;
 // holds each list entry's owner (4 B per entry): +22 B per disc at 15880
 // discs, +47 at 99251 (bench --scale, peak per disc 277 -> 299 and 324).
 constexpr double kOneLoopBytesPerDisc = 50;
+// From ReferenceOptions::sweep_from discs per thread it steps in sweeps,
+// which hold a third buffer of positions and velocities and a copy of the
+// forces: 48 B per disc (bench --scale, peak per disc 300 -> 348 B at
+// 15880 and 99251 discs).
+constexpr double kSweepBytesPerDisc = 48;
 constexpr double kBox2DBytesPerDisc = 1040;
 // The packing per disc, the initial state included (bytes), from the
 // probe: 215-222 B for the soft stage (stripes, 15880 to 254081 discs);
@@ -189,9 +194,13 @@ ResourceEstimate estimate_resources(const Scenario& s, const ResourceOptions& o)
   }
   double per_disc = kRunBytesPerDisc;
   const std::vector<std::string> backends = o.backends.empty() ? std::vector<std::string>{s.backend} : o.backends;
-  const bool one_loop = e.discs / std::max(o.threads, 1) >= double(ReferenceOptions{}.one_loop_from);
+  const double per_thread = e.discs / std::max(o.threads, 1);
+  const bool one_loop = per_thread >= double(ReferenceOptions{}.one_loop_from);
+  const bool sweeps = per_thread >= double(ReferenceOptions{}.sweep_from);
   for (const std::string& b : backends)
-    per_disc += b == "box2d" ? kBox2DBytesPerDisc : kReferenceBytesPerDisc + (one_loop ? kOneLoopBytesPerDisc : 0);
+    per_disc += b == "box2d" ? kBox2DBytesPerDisc
+                             : kReferenceBytesPerDisc + (one_loop ? kOneLoopBytesPerDisc : 0) +
+                                   (sweeps ? kSweepBytesPerDisc : 0);
   e.bytes = kBaseBytes + std::max({pack_bytes, read_bytes + kStateBytesPerDisc * e.discs, per_disc * e.discs});
   e.steps = s.duration / s.backend_dt();
   if (o.runs) {

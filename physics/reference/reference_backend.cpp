@@ -32,9 +32,12 @@ namespace trayseg {
 ReferenceBackend::ReferenceBackend(const Model& m, const DiscState& init, const ReferenceOptions& opt)
     : m_(m), opt_(opt), bath_(m.bath()) {
   if (opt.threads < 1) throw std::invalid_argument("threads must be >= 1");
+  if (opt.sweep_steps < 1 || opt.sweep_steps > kMaxSweepSteps)
+    throw std::invalid_argument("sweep_steps must be in [1, " + std::to_string(kMaxSweepSteps) + "]");
   const std::size_t n = init.size();
   threads_ = std::max(1, std::min<int>(opt.threads, int(n / 64) + 1));
   one_loop_ = n / std::size_t(threads_) >= opt.one_loop_from;
+  if (n / std::size_t(threads_) >= opt.sweep_from) sweep_steps_ = opt.sweep_steps;
   share_.assign(std::size_t(threads_), 1.0 / threads_);
   workers_.resize(std::size_t(threads_));
   x_.assign(init.x.begin(), init.x.end());
@@ -42,6 +45,10 @@ ReferenceBackend::ReferenceBackend(const Model& m, const DiscState& init, const 
   vx_.assign(init.vx.begin(), init.vx.end());
   vy_.assign(init.vy.begin(), init.vy.end());
   xn_ = x_; yn_ = y_; vxn_ = vx_; vyn_ = vy_;
+  if (sweep_steps_ > 1) {
+    xm_ = x_; ym_ = y_; vxm_ = vx_; vym_ = vy_;
+    fx_start_.assign(n, 0); fy_start_.assign(n, 0);
+  }
   species_ = init.species; fixed_ = init.fixed;
   radius_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -67,6 +74,27 @@ ReferenceBackend::ReferenceBackend(const Model& m, const DiscState& init, const 
 // runs the whole block on it (run_block), meeting the others once per step.
 void ReferenceBackend::advance(std::uint64_t nsteps) {
   if (nsteps == 0) return;
+  if (sweep_steps_ > 1) {
+    // Sweeps rotate through three buffers (reference_sweep.cpp).
+    const Buffers buf{{view(x_, y_, vx_, vy_), view(xn_, yn_, vxn_, vyn_), view(xm_, ym_, vxm_, vym_)}};
+    if (threads_ == 1) {
+      cur_ = run_sweeps(0, nsteps, buf);
+    } else {
+      start_pool();
+      pool_->run([&](int t) {
+        const int c = run_sweeps(std::size_t(t), nsteps, buf);
+        if (t == 0) cur_ = c;
+      });
+    }
+    if (cur_ == 1) {
+      std::swap(x_, xn_); std::swap(y_, yn_); std::swap(vx_, vxn_); std::swap(vy_, vyn_);
+    } else if (cur_ == 2) {
+      std::swap(x_, xm_); std::swap(y_, ym_); std::swap(vx_, vxm_); std::swap(vy_, vym_);
+    }
+    step_ += nsteps;
+    profiled_steps_ += nsteps;
+    return;
+  }
   // Two buffers of positions and velocities: step k reads one and writes
   // the other, so the forces of step k (which read the written buffer)
   // never race with the moves of step k + 1 (which write the first one):
@@ -75,10 +103,7 @@ void ReferenceBackend::advance(std::uint64_t nsteps) {
   if (threads_ == 1) {
     run_block(0, nsteps, a, b);
   } else {
-    if (!pool_) {
-      pool_ = std::make_unique<WorkerPool>(threads_);
-      barrier_ = std::make_unique<SpinBarrier>(threads_);
-    }
+    start_pool();
     pool_->run([&](int t) { run_block(std::size_t(t), nsteps, a, b); });
   }
   if (nsteps % 2 == 1) {  // the state is in the second buffer: make it the first
@@ -86,6 +111,12 @@ void ReferenceBackend::advance(std::uint64_t nsteps) {
   }
   step_ += nsteps;
   profiled_steps_ += nsteps;
+}
+
+void ReferenceBackend::start_pool() {
+  if (pool_) return;
+  pool_ = std::make_unique<WorkerPool>(threads_);
+  barrier_ = std::make_unique<SpinBarrier>(threads_);
 }
 
 // Thread t's part of a block: its steps, then the block's last kick.
@@ -183,8 +214,14 @@ std::vector<Backend::PhaseTime> ReferenceBackend::profile() const {
 // last neighbour-list build (cm^2).
 double ReferenceBackend::first_half(std::size_t lo, std::size_t hi, std::uint64_t step, bool pending, View in,
                                     View out) {
+  return first_half(lo, hi, step, bath_.coefficients(step), pending, in, out);
+}
+
+// The same with the step's bath constants k = bath_.coefficients(step)
+// given (a sweep computes them once per step, not once per chunk).
+double ReferenceBackend::first_half(std::size_t lo, std::size_t hi, std::uint64_t step,
+                                    const TrayBath::StepCoefficients& k, bool pending, View in, View out) {
   const double hdt = 0.5 * m_.dt;
-  const TrayBath::StepCoefficients k = bath_.coefficients(step);
   if (!bath_.noise_on() || bath_.distribution() == NoiseDistribution::Uniform) {
     // The same operations in SIMD lanes, with the same bits.
     FirstHalfLanes a;

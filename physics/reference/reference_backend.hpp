@@ -5,6 +5,7 @@
 
 #include "physics/backend.hpp"
 
+#include <cstdint>
 #include <memory>
 
 namespace trayseg {
@@ -18,7 +19,26 @@ struct ReferenceOptions {
   // learns on small trays only (docs/speed.md: at 993 discs the loop per
   // disc is 4% faster, from about 4000 the one loop, 52% at 99,251).
   std::size_t one_loop_from = 4000;
+  // Steps per sweep (steps) and the discs per thread from which the step
+  // runs in sweeps (discs). A sweep advances each thread's discs
+  // sweep_steps steps in one pass over them, a wavefront in which a disc's
+  // next step follows its neighbours' step while they are still in cache,
+  // and the threads meet twice per sweep instead of once or twice per step.
+  // The same bits as one step at a time: a sweep in which some disc moved
+  // far enough to call for a list rebuild is done again step by step.
+  // (docs/speed.md: a million discs x1.46-1.52 the cost per particle-step
+  // of 993, against x2.18 without; at 993 discs sweeps cost 5% on one
+  // thread and did not help two.)
+  int sweep_steps = 8;
+  std::size_t sweep_from = 4000;
 };
+
+// A reference backend's sweeps so far, and how many of them were done
+// again step by step for a list rebuild (0 for any other backend).
+struct SweepCounts {
+  std::uint64_t sweeps = 0, replays = 0;  // (sweeps)
+};
+SweepCounts sweep_counts(const Backend& backend);
 
 std::unique_ptr<Backend> make_reference_backend(const Model& model, const DiscState& init,
                                                 const ReferenceOptions& options = {});

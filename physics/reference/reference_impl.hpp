@@ -20,6 +20,7 @@ namespace trayseg {
 
 using Doubles = std::vector<double, CacheAligned<double>>;
 constexpr std::size_t kDiscsPerLine = kCacheLine / sizeof(double);
+constexpr int kMaxSweepSteps = 16;  // the most steps per sweep (ReferenceOptions::sweep_steps) (steps)
 
 class ReferenceBackend final : public Backend {
  public:
@@ -37,6 +38,7 @@ class ReferenceBackend final : public Backend {
   void restore(const std::vector<std::uint8_t>& blob) override;
   Diagnostics take_diagnostics() override;
   double max_overlap() const override;
+  SweepCounts sweep_counts() const;
 
  private:
   // One buffer of positions and velocities.
@@ -59,6 +61,7 @@ class ReferenceBackend final : public Backend {
   };
 
   // The step (reference_backend.cpp).
+  void start_pool();
   void run_block(std::size_t t, std::uint64_t nsteps, View a, View b);
   void step(std::size_t t, std::uint64_t k, bool pending, View in, View out, Stopwatch& clock);
   void rebuild_together(std::size_t t, View s);
@@ -66,6 +69,8 @@ class ReferenceBackend final : public Backend {
   bool depart(std::size_t t, SpinBarrier::Arrival a);
   void sync(std::size_t t);
   double first_half(std::size_t lo, std::size_t hi, std::uint64_t step, bool pending, View in, View out);
+  double first_half(std::size_t lo, std::size_t hi, std::uint64_t step, const TrayBath::StepCoefficients& k,
+                    bool pending, View in, View out);
   void forces(std::size_t lo, std::size_t hi, View s, std::vector<Impulse>& out);
   void forces_one_loop(std::size_t lo, std::size_t hi, View s, std::vector<Impulse>& out);
   void force_on(std::size_t i, View s, std::vector<Impulse>& impulses);
@@ -74,6 +79,16 @@ class ReferenceBackend final : public Backend {
   void add_impulses(std::vector<Impulse>& list);
   void final_kick(std::size_t lo, std::size_t hi, View s);
   void compute_forces_serial();
+
+  // Sweeps of several steps (reference_sweep.cpp).
+  struct Buffers {
+    View v[3];
+  };
+  int run_sweeps(std::size_t t, std::uint64_t nsteps, const Buffers& buf);
+  int sweep(std::size_t t, std::uint64_t first, bool pending, int k, const Buffers& buf, int cur, Stopwatch& clock);
+  void sweep_range(std::size_t t, int k, std::uint64_t first, bool pending, const Buffers& buf, int cur);
+  void sweep_seam(std::size_t t, int k, std::uint64_t first, const Buffers& buf, int cur);
+  void apply_sweep_impulses(std::size_t t);
 
   // The list and the thread split (reference_lists.cpp).
   void rebuild(View s);
@@ -97,6 +112,12 @@ class ReferenceBackend final : public Backend {
   NeighborList nl_;
   int threads_ = 1;                  // worker threads actually used
   bool one_loop_ = false;            // forces by forces_one_loop (ReferenceOptions::one_loop_from)
+  int sweep_steps_ = 1;              // steps per sweep (ReferenceOptions::sweep_steps); 1: no sweeps
+  std::size_t reach_ = 0;            // the farthest list entry from its owner, around the ring of indices (discs)
+  bool sweep_fits_ = false;          // every thread's range is at least 2 sweep_steps_ reach_ long
+  int cur_ = 0;                      // the buffer run_sweeps left the state in
+  Doubles xm_, ym_, vxm_, vym_;      // the third buffer of sweeps
+  Doubles fx_start_, fy_start_;      // the forces at a sweep's start, for doing it again step by step (dyn)
   std::vector<std::size_t> split_;   // thread t owns discs [split_[t], split_[t+1])
   struct Range {
     std::size_t lo = 0, hi = 0;
@@ -110,6 +131,12 @@ class ReferenceBackend final : public Backend {
     // For rebalance(): ticks working at the last split, and steps since it.
     std::uint64_t working_at_split = 0, steps = 0;
     std::vector<Impulse> impulses;   // of this step's forces so far
+    // A sweep's impulses of the forces on its range (in step order per
+    // disc) and of those around the start of its range (sweep_seam), and
+    // the largest squared displacement of each of the sweep's steps (cm^2).
+    std::vector<Impulse> range_impulses, seam_impulses;
+    std::vector<double> moved;
+    std::uint64_t sweeps = 0, replays = 0;  // sweeps done, and done again step by step
   };
   std::vector<Worker> workers_;
   std::uint64_t step_ = 0, diag_step_ = 0;

@@ -95,6 +95,17 @@ void ReferenceBackend::build_list() {
       target += total * share_[std::size_t(next++)];
     }
   }
+  // The farthest list entry from its owner around the ring of indices
+  // (the sweeps' reach), and whether every range is long enough to sweep.
+  reach_ = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    for (const std::uint32_t* p = nl_.begin(i); p != nl_.end(i); ++p) {
+      const std::size_t d = *p > i ? *p - i : i - *p;
+      reach_ = std::max(reach_, std::min(d, n - d));
+    }
+  sweep_fits_ = sweep_steps_ > 1;
+  for (int t = 0; t < threads_; ++t)
+    sweep_fits_ = sweep_fits_ && split_[t + 1] - split_[t] >= 2 * std::size_t(sweep_steps_) * reach_;
   range_work_.assign(std::size_t(threads_), 0.0);
   for (int t = 0; t < threads_; ++t)
     for (std::size_t i = split_[t]; i < split_[t + 1]; ++i)

@@ -11,6 +11,7 @@ StepProfile& StepProfile::operator+=(const StepProfile& o) {
   outer_forces += o.outer_forces;
   impulses += o.impulses;
   final_kick += o.final_kick;
+  sweeps += o.sweeps;
   return *this;
 }
 
@@ -21,6 +22,8 @@ std::vector<Backend::PhaseTime> phase_times(const StepProfile& sum, int threads,
   const double kick = double(sum.first_half + sum.final_kick) * per;
   const double forces = double(sum.inner_forces + sum.outer_forces + sum.impulses) * per;
   std::vector<Backend::PhaseTime> p = {{"kick, drift, drag and noise", kick}, {"contact forces", forces}};
+  // Sweeps do both in one pass (the steps above are those outside sweeps).
+  if (sum.sweeps > 0) p.push_back({"sweeps: kicks, drifts, noise and forces together", double(sum.sweeps) * per});
   const TickHistogram& w = sum.wait_steps;
   if (threads > 1)
     p.push_back({"waiting at the step barrier", double(sum.wait) * per, w.quantile(0.5), w.quantile(0.9),

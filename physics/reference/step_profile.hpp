@@ -24,9 +24,10 @@ struct StepProfile {
   std::uint64_t outer_forces = 0;  // forces on its other discs (on all of them after a rebuild)
   std::uint64_t impulses = 0;      // adding the step's wall and held-disc forces to the impulses
   std::uint64_t final_kick = 0;    // the last B of each block
+  std::uint64_t sweeps = 0;        // sweeps of several steps (first halves, forces, impulses; reference_sweep.cpp)
 
   // Its work, as rebalance() weighs the threads' speeds.
-  std::uint64_t working() const { return first_half + inner_forces + outer_forces + impulses; }
+  std::uint64_t working() const { return first_half + inner_forces + outer_forces + impulses + sweeps; }
   StepProfile& operator+=(const StepProfile& o);
 };
 

@@ -78,6 +78,84 @@ TEST(Determinism, OneLoopForcesGiveTheBitsOfTheLoopPerDisc) {
   }
 }
 
+// Sweeps of several steps (ReferenceOptions::sweep_steps, from sweep_from
+// discs per thread) give the bits of one step at a time, on 1 to 3
+// threads, with held discs, walls, blocks that end inside a sweep, and
+// sweeps done again step by step for a list rebuild. (A thread's range
+// must be 2 k reach discs long for sweeps of k steps, and the list of the
+// 993-disc tray reaches about 45 discs: on 2 threads a range of the
+// uneven splits of a busy machine may be too short for sweeps of 4, on 3
+// threads for sweeps of 3.)
+TEST(Determinism, SweepsGiveTheBitsOfOneStepAtATime) {
+  const Scenario s = load_scenario(std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml", {});
+  const DiscState init = build_initial_state(s);
+  for (int threads : {1, 2, 3}) {
+    for (int k : {2, 3, 4, 8}) {
+      if (threads > 1 && threads + k > 5) continue;
+      std::vector<std::uint64_t> hashes;
+      std::vector<Diagnostics> diag;
+      SweepCounts counts;
+      for (std::size_t from : {std::size_t(0), std::numeric_limits<std::size_t>::max()}) {
+        BackendSpec spec = backend_spec(s, threads);
+        spec.reference.sweep_from = from;
+        spec.reference.sweep_steps = k;
+        auto b = make_backend(spec, s.model(), init);
+        for (std::size_t disc : {0u, 500u}) b->set_fixed(disc, true);
+        for (std::uint64_t n : {2501u, 1u, 2498u}) b->advance(n);  // about 0.03 s: contacts, walls, rebuilds
+        DiscState end;
+        b->read_state(end);
+        hashes.push_back(state_hash(end));
+        diag.push_back(b->take_diagnostics());
+        if (from == 0) counts = sweep_counts(*b);
+      }
+      const std::string where = "threads " + std::to_string(threads) + ", steps per sweep " + std::to_string(k);
+      EXPECT_EQ(hashes[0], hashes[1]) << where;
+      EXPECT_EQ(diag[0].wall_force_bottom, diag[1].wall_force_bottom) << where;
+      EXPECT_EQ(diag[0].wall_force_top, diag[1].wall_force_top) << where;
+      EXPECT_EQ(diag[0].fixed_force_x, diag[1].fixed_force_x) << where;
+      EXPECT_EQ(diag[0].fixed_force_y, diag[1].fixed_force_y) << where;
+      EXPECT_GT(diag[0].wall_force_bottom, 0.0);  // the wall terms were exercised
+      // Most steps ran in sweeps, and some sweeps met a rebuild.
+      EXPECT_GT(counts.sweeps * std::uint64_t(k), 4000u) << where;
+      EXPECT_GT(counts.replays, 0u) << where;
+    }
+  }
+}
+
+// The tightest fit of a sweep: a ring of 8 discs along x, each touching
+// the next (the list reaches 1 index around the ring), in sweeps of 4
+// steps, whose range is exactly 2 k reach = 8 discs long: every disc is
+// in a wedge from the second step on. Sweeps of 2 and 3 steps too.
+TEST(Determinism, SweepsOfTheTightestFitGiveTheBitsOfOneStepAtATime) {
+  Model m = paper_model(2e-5, true, true);
+  m.Lx = 8 * 0.98;  // 8 discs of 1 cm, pressed 0.02 cm into each other and into the wall y = 0
+  DiscState d;
+  for (int k = 0; k < 8; ++k) add_disc(d, 0, 1.0, 0.98 * k + 0.1, 0.49, 0.0, 0.0);
+  for (int k : {2, 3, 4}) {
+    std::vector<std::uint64_t> hashes;
+    std::vector<double> wall;
+    SweepCounts counts;
+    for (std::size_t from : {std::size_t(0), std::numeric_limits<std::size_t>::max()}) {
+      ReferenceOptions o;
+      o.sweep_from = from;
+      o.sweep_steps = k;
+      auto b = make_reference_backend(m, d, o);
+      EXPECT_GT(b->max_overlap(), 0.01);  // they press on each other: there are forces to get right
+      b->advance(4001);  // 0.08 s: the tray carries them some 2 cm, so lists are rebuilt
+      DiscState end;
+      b->read_state(end);
+      hashes.push_back(state_hash(end));
+      wall.push_back(b->take_diagnostics().wall_force_bottom);
+      if (from == 0) counts = sweep_counts(*b);
+    }
+    EXPECT_EQ(hashes[0], hashes[1]) << "steps per sweep " << k;
+    EXPECT_EQ(wall[0], wall[1]) << "steps per sweep " << k;
+    EXPECT_GT(wall[0], 0.0);
+    EXPECT_GT(counts.sweeps * std::uint64_t(k), 3000u) << "steps per sweep " << k;
+    EXPECT_GT(counts.replays, 0u) << "steps per sweep " << k;
+  }
+}
+
 // Discs held in place (the depletion scene's pair) on several threads: the
 // force on each held disc, averaged over the run, has the same bits too.
 // Each thread keeps a step's wall and held-disc forces apart until the
