@@ -44,8 +44,8 @@ constexpr double kReferenceBytesPerDisc = 125;
 constexpr double kOneLoopBytesPerDisc = 50;
 // From ReferenceOptions::sweep_from discs per thread it steps in sweeps,
 // which hold a third buffer of positions and velocities and a copy of the
-// forces: 48 B per disc (bench --scale, peak per disc 300 -> 348 B at
-// 15880 and 99251 discs).
+// forces: 48 B per disc (bench --scale, peak per disc 293 -> 341 B at
+// 999451 discs).
 constexpr double kSweepBytesPerDisc = 48;
 constexpr double kBox2DBytesPerDisc = 1040;
 // The packing per disc, the initial state included (bytes), from the

@@ -27,10 +27,10 @@ struct ReferenceOptions {
   // The same bits as one step at a time: a sweep in which some disc moved
   // far enough to call for a list rebuild is done again step by step.
   // (docs/speed.md: a million discs x1.46-1.52 the cost per particle-step
-  // of 993, against x2.18 without; at 993 discs sweeps cost 5% on one
-  // thread and did not help two.)
+  // of 993, against x2.18 without; at 993 and 99,251 discs, whose states
+  // fit the 32 MB L3 of the machine measured, they gained nothing.)
   int sweep_steps = 8;
-  std::size_t sweep_from = 4000;
+  std::size_t sweep_from = 200000;
 };
 
 // A reference backend's sweeps so far, and how many of them were done
