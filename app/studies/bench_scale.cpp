@@ -13,6 +13,7 @@
 #include "app/setup/initial_state.hpp"
 #include "app/setup/resources.hpp"
 #include "physics/analysis/analysis.hpp"
+#include "physics/reference/reference_backend.hpp"
 
 #include <malloc.h>
 #include <time.h>
@@ -104,6 +105,7 @@ struct Size {
   std::uint64_t window = 0;                          // steps per window, the same for every size (steps)
   std::uint64_t repeats = 1;                         // windows per round (1)
   std::vector<Backend::PhaseTime> warm_profile;       // cumulative at the warm-up's end
+  SweepCounts warm_sweeps;                           // the reference's sweeps at the warm-up's end (sweeps)
   std::vector<double> rates, cpu_rates;               // each round's, per wall and per CPU second (particle-steps/s)
 };
 
@@ -127,6 +129,7 @@ void set_up(const BenchOptions& o, Size& z) {
   run_to(*z.sim, z.warm_steps);
   z.warm_seconds = std::chrono::duration<double>(clock::now() - t0).count();
   z.warm_profile = z.sim->backend().profile();
+  z.warm_sweeps = sweep_counts(z.sim->backend());
   const Memory after = memory_now();
   z.start = z.sim->backend().save();  // after the reading: the bench's own copy is not the simulation's memory
   if (reset && before && after.hwm) z.peak_bytes = *after.hwm - *before;
@@ -174,10 +177,18 @@ nlohmann::ordered_json size_json(const Size& z, const Size& z0) {
   const std::vector<double> rel = relative(z0.rates, z.rates), rel_cpu = relative(z0.cpu_rates, z.cpu_rates);
   const double best = *std::max_element(z.rates.begin(), z.rates.end());
   const double best0 = *std::max_element(z0.rates.begin(), z0.rates.end());
+  // Sweeps in the measured windows (reference_sweep.cpp), and those done
+  // again step by step for a list rebuild: their steps are done twice.
+  const SweepCounts end = sweep_counts(z.sim->backend());
+  const std::uint64_t sweeps = end.sweeps - z.warm_sweeps.sweeps, redone = end.replays - z.warm_sweeps.replays;
+  char swept[96] = "";
+  if (sweeps + redone > 0)
+    std::snprintf(swept, sizeof swept, "  %llu sweeps, %llu more redone step by step",
+                  static_cast<unsigned long long>(sweeps), static_cast<unsigned long long>(redone));
   std::printf("  %8zu discs  best %.3g particle-steps/s  cost x%.3f (per CPU s x%.3f; bests x%.3f)  "
-              "%.0f B per disc peak, %.0f resident  packed in %.3g s (CPU %.3g s)\n",
+              "%.0f B per disc peak, %.0f resident  packed in %.3g s (CPU %.3g s)%s\n",
               z.n, best, median(rel), median(rel_cpu), best0 / best, z.peak_bytes.value_or(0) / double(z.n),
-              z.resident_bytes.value_or(0) / double(z.n), z.pack_seconds, z.pack_cpu_seconds);
+              z.resident_bytes.value_or(0) / double(z.n), z.pack_seconds, z.pack_cpu_seconds, swept);
   nlohmann::ordered_json e;
   e["factor"] = z.factor;
   e["Lx"] = z.s.Lx;
@@ -201,6 +212,8 @@ nlohmann::ordered_json size_json(const Size& z, const Size& z0) {
   e["resident_bytes"] = optional_json(z.resident_bytes);
   e["resident_bytes_per_disc"] = z.resident_bytes ? nlohmann::ordered_json(*z.resident_bytes / double(z.n)) : nullptr;
   e["profile"] = round_profile(z);
+  e["sweeps"] = sweeps;
+  e["sweeps_redone"] = redone;
   return e;
 }
 
