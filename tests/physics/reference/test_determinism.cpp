@@ -276,6 +276,39 @@ TEST(Determinism, RestoredCheckpointContinuesBitIdentically) {
   EXPECT_GT(d0.elapsed, 0.0);
 }
 
+// The same with sweeps: saved from a run in sweeps of 8 steps on one
+// thread, resumed in sweeps of 3 on two, against a run without sweeps.
+TEST(Determinism, RestoredCheckpointContinuesBitIdenticallyInSweeps) {
+  const Scenario s = load_scenario(std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml", {});
+  const DiscState init = build_initial_state(s);
+  auto spec = [&](int threads, std::size_t from, int k) {
+    BackendSpec b = backend_spec(s, threads);
+    b.reference.sweep_from = from;
+    b.reference.sweep_steps = k;
+    return b;
+  };
+  auto whole = make_backend(spec(1, std::numeric_limits<std::size_t>::max(), 8), s.model(), init);
+  whole->advance(8003);
+  std::vector<std::uint8_t> blob;
+  {
+    auto first = make_backend(spec(1, 0, 8), s.model(), init);
+    first->advance(5001);
+    blob = first->save();
+    EXPECT_GT(sweep_counts(*first).sweeps, 500u);
+  }
+  auto resumed = make_backend(spec(2, 0, 3), s.model(), init);
+  resumed->restore(blob);
+  resumed->advance(3002);
+  EXPECT_GT(sweep_counts(*resumed).sweeps, 0u);
+  DiscState a, b;
+  whole->read_state(a);
+  resumed->read_state(b);
+  EXPECT_EQ(state_hash(a), state_hash(b));
+  const Diagnostics da = whole->take_diagnostics(), db = resumed->take_diagnostics();
+  EXPECT_EQ(da.wall_force_bottom, db.wall_force_bottom);
+  EXPECT_EQ(da.wall_force_top, db.wall_force_top);
+}
+
 // A blob from another state size, a truncated one, or one of other discs is refused.
 TEST(Determinism, RestoreRefusesABlobThatDoesNotFit) {
   const Scenario s = load_scenario(std::string(TRAYSEG_SOURCE_DIR) + "/scenarios/stripes.toml", {});
