@@ -39,7 +39,12 @@ namespace trayseg {
 
 namespace {
 constexpr std::size_t kChunk = 128;  // discs a wavefront advances by (discs)
-}
+
+// The buffer that holds step l's state (l = 1 .. k) of a sweep starting
+// from buffer cur; l = 0 is cur itself. Step l reads buffer l - 1 and
+// writes buffer l: the start's buffer, then the other two in turn.
+int sweep_buffer(int cur, int l) { return l == 0 ? cur : (cur + (l % 2 == 1 ? 1 : 2)) % 3; }
+}  // namespace
 
 // Thread t's part of advance(nsteps) in sweeps, from buf.v[0]; returns the
 // buffer it ends in (the same on every thread).
@@ -53,7 +58,7 @@ int ReferenceBackend::run_sweeps(std::size_t t, std::uint64_t nsteps, const Buff
     if (k >= 2 && sweep_fits_) {
       replay = sweep(t, step_ + done, done > 0, k, buf, cur, clock);
       if (replay == 0) {
-        cur = (cur + (k % 2 == 1 ? 1 : 2)) % 3;
+        cur = sweep_buffer(cur, k);
         done += std::uint64_t(k);
         continue;
       }
@@ -127,9 +132,8 @@ void ReferenceBackend::sweep_range(std::size_t t, int k, std::uint64_t first, bo
                                    int cur) {
   Worker& w = workers_[t];
   const std::size_t lo = split_[t], hi = split_[t + 1], R = reach_;
-  // The buffer step l (1-based) reads and the one it writes.
-  auto in = [&](int l) { return buf.v[l == 1 ? cur : (cur + (l % 2 == 0 ? 1 : 2)) % 3]; };
-  auto out = [&](int l) { return buf.v[(cur + (l % 2 == 1 ? 1 : 2)) % 3]; };
+  auto in = [&](int l) { return buf.v[sweep_buffer(cur, l - 1)]; };
+  auto out = [&](int l) { return buf.v[sweep_buffer(cur, l)]; };
   std::size_t fh[kMaxSweepSteps + 1], fh_end[kMaxSweepSteps + 1], f[kMaxSweepSteps + 1], f_end[kMaxSweepSteps + 1];
   for (int l = 1; l <= k; ++l) {
     fh[l] = lo + std::size_t(l - 1) * R;
@@ -178,8 +182,8 @@ void ReferenceBackend::sweep_range(std::size_t t, int k, std::uint64_t first, bo
 void ReferenceBackend::sweep_seam(std::size_t t, int k, std::uint64_t first, const Buffers& buf, int cur) {
   Worker& w = workers_[t];
   const std::size_t n = x_.size(), b = split_[t], R = reach_;
-  auto in = [&](int l) { return buf.v[l == 1 ? cur : (cur + (l % 2 == 0 ? 1 : 2)) % 3]; };
-  auto out = [&](int l) { return buf.v[(cur + (l % 2 == 1 ? 1 : 2)) % 3]; };
+  auto in = [&](int l) { return buf.v[sweep_buffer(cur, l - 1)]; };
+  auto out = [&](int l) { return buf.v[sweep_buffer(cur, l)]; };
   // fn on the ring interval [b - h, b + h) as at most two index ranges.
   auto around = [&](std::size_t h, auto&& fn) {
     if (h == 0) return;
