@@ -244,6 +244,18 @@ TEST(Determinism, ChunkingDoesNotChangeBits) {
   EXPECT_EQ(state_hash(sa), state_hash(sb));
 }
 
+// The uninterrupted run and the resumed one end in the same bits:
+// positions, velocities and the wall-force accumulators.
+void expect_same_end(Backend& whole, Backend& resumed) {
+  DiscState a, b;
+  whole.read_state(a);
+  resumed.read_state(b);
+  EXPECT_EQ(state_hash(a), state_hash(b));
+  const Diagnostics da = whole.take_diagnostics(), db = resumed.take_diagnostics();
+  EXPECT_EQ(da.wall_force_bottom, db.wall_force_bottom);
+  EXPECT_EQ(da.wall_force_top, db.wall_force_top);
+}
+
 // A checkpoint taken mid-run and restored into a fresh backend (on another
 // thread count) continues with the same bits as the uninterrupted run:
 // positions, velocities and the wall-force accumulators.
@@ -266,13 +278,7 @@ TEST(Determinism, RestoredCheckpointContinuesBitIdentically) {
   resumed->restore(blob);
   EXPECT_EQ(resumed->step_count(), 5000u);
   resumed->advance(3000);
-  DiscState a, b;
-  whole->read_state(a);
-  resumed->read_state(b);
-  EXPECT_EQ(state_hash(a), state_hash(b));
-  const Diagnostics da = whole->take_diagnostics(), db = resumed->take_diagnostics();
-  EXPECT_EQ(da.wall_force_bottom, db.wall_force_bottom);
-  EXPECT_EQ(da.wall_force_top, db.wall_force_top);
+  expect_same_end(*whole, *resumed);
   EXPECT_GT(d0.elapsed, 0.0);
 }
 
@@ -300,13 +306,7 @@ TEST(Determinism, RestoredCheckpointContinuesBitIdenticallyInSweeps) {
   resumed->restore(blob);
   resumed->advance(3002);
   EXPECT_GT(sweep_counts(*resumed).sweeps, 0u);
-  DiscState a, b;
-  whole->read_state(a);
-  resumed->read_state(b);
-  EXPECT_EQ(state_hash(a), state_hash(b));
-  const Diagnostics da = whole->take_diagnostics(), db = resumed->take_diagnostics();
-  EXPECT_EQ(da.wall_force_bottom, db.wall_force_bottom);
-  EXPECT_EQ(da.wall_force_top, db.wall_force_top);
+  expect_same_end(*whole, *resumed);
 }
 
 // A blob from another state size, a truncated one, or one of other discs is refused.
